@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.25)
+project(grt-kokkos VERSION 0.1.0 DESCRIPTION "Granular Rayleigh-Taylor simulator on Kokkos" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17 CACHE STRING "C++ standard (17 or 20)")
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+option(GRT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(GRT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(GRT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+set(GRT_PRECISION "double" CACHE STRING "Floating-point type of grain and field data (double or float)")
+set_property(CACHE GRT_PRECISION PROPERTY STRINGS double float)
+set(GRT_SANITIZE "" CACHE STRING "Sanitizers for Debug builds, e.g. address,undefined")
+
+# scripts/setup.sh builds Kokkos into this prefix; Kokkos_ROOT (CMake or environment) wins.
+set(GRT_DEFAULT_KOKKOS_PREFIX "/opt/grt-kokkos/kokkos-3.4.1")
+find_package(Kokkos 3.4 REQUIRED HINTS "${GRT_DEFAULT_KOKKOS_PREFIX}")
+message(STATUS "Kokkos ${Kokkos_VERSION} from ${Kokkos_DIR}, devices: ${Kokkos_DEVICES}")
+
+include(GrtCompileOptions)
+include(GrtBuildInfo)
+
+add_subdirectory(kernels)
+add_subdirectory(solver)
+add_subdirectory(apps)
+if(GRT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GRT_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,14 @@
+find_package(benchmark REQUIRED)
+
+# The Kokkos-initialising main with the triad reference; every benchmark binary links it.
+add_library(grt_bench_main STATIC bench_main.cpp bandwidth.cpp)
+target_link_libraries(grt_bench_main PUBLIC grt::solver benchmark::benchmark)
+target_include_directories(grt_bench_main PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+
+function(grt_add_benchmark name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE grt_bench_main)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+endfunction()
+
+grt_add_benchmark(grt-bench-kernels bench_triad.cpp bench_reductions.cpp)

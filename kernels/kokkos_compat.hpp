@@ -1,0 +1,37 @@
+#pragma once
+// The one place where Kokkos 3.4 and Kokkos 4.x/5.x differ for us (see shared KOKKOS.md).
+// Kernels include this header instead of spelling version-dependent names themselves.
+
+#include <Kokkos_Core.hpp>
+
+namespace grt {
+
+#if KOKKOS_VERSION >= 30700
+namespace math = ::Kokkos;
+#else
+namespace math = ::Kokkos::Experimental;
+#endif
+
+inline constexpr double pi = 3.14159265358979323846;
+
+template <class T>
+KOKKOS_INLINE_FUNCTION constexpr T min_of(T a, T b) {
+  return b < a ? b : a;
+}
+
+template <class T>
+KOKKOS_INLINE_FUNCTION constexpr T max_of(T a, T b) {
+  return a < b ? b : a;
+}
+
+template <class T>
+KOKKOS_INLINE_FUNCTION constexpr T clamp_to(T x, T lo, T hi) {
+  return x < lo ? lo : (hi < x ? hi : x);
+}
+
+template <class T>
+KOKKOS_INLINE_FUNCTION constexpr T abs_of(T x) {
+  return x < T(0) ? -x : x;
+}
+
+}  // namespace grt

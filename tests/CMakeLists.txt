@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test binary per area keeps rebuilds small; all share the Kokkos-initialising main.
+add_library(grt_test_main STATIC test_main.cpp)
+target_link_libraries(grt_test_main PUBLIC grt::solver GTest::gtest)
+target_include_directories(grt_test_main PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+
+# Two OpenMP threads bound to two cores, as on the CI machine.
+set(GRT_TEST_ENVIRONMENT OMP_NUM_THREADS=2 OMP_PROC_BIND=spread OMP_PLACES=cores)
+
+function(grt_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE grt_test_main)
+  gtest_discover_tests(${name}
+    PROPERTIES ENVIRONMENT "${GRT_TEST_ENVIRONMENT}"
+    DISCOVERY_TIMEOUT 60
+    DISCOVERY_MODE PRE_TEST)
+endfunction()
+
+grt_add_test(test_harness test_harness.cpp test_reductions.cpp)
