@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(grt-kokkos VERSION 0.1.0 DESCRIPTION "Granular Rayleigh-Taylor simulator on Kokkos" LANGUAGES CXX)
+project(grt-kokkos VERSION 0.1.0 DESCRIPTION "Granular Rayleigh-Taylor simulator on Kokkos" LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17 CACHE STRING "C++ standard (17 or 20)")
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
