@@ -19,3 +19,4 @@ function(grt_add_test name)
 endfunction()
 
 grt_add_test(test_harness test_harness.cpp test_reductions.cpp)
+grt_add_test(test_kernels test_cell_binning.cpp test_node_grid.cpp)

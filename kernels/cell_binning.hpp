@@ -1,0 +1,118 @@
+#pragma once
+// Cell binning: grains into a uniform grid of square-ish cells over the box [0,W]×[0,H].
+//
+// Output is a CSR layout: offset(c) .. offset(c+1) indexes sorted_grain, which lists the grains
+// of cell c in increasing grain index (stable). The result is unique, so it is deterministic
+// whatever the thread count: counts use integer atomics, and the order comes from sorting the
+// unique keys cell·N + grain.
+//
+// Cells are numbered row by row: c = cy·nx + cx. A grain outside the box is binned into the
+// nearest edge cell (detecting that is the caller's job, at the edge of the step).
+
+#include <Kokkos_Core.hpp>
+#include <Kokkos_Sort.hpp>
+
+#include <cstdint>
+
+#include "kernels/kokkos_compat.hpp"
+#include "kernels/precision.hpp"
+
+namespace grt {
+
+struct CellGrid {
+  int nx = 1;
+  int ny = 1;
+  double cell_dx_m = 0.0;
+  double cell_dy_m = 0.0;
+
+  /// The coarsest grid over a W×H box whose cells are at least `min_cell_m` on each side (so
+  /// neighbours within min_cell_m of a grain are always in the 3×3 block around its cell).
+  static CellGrid for_box(double width_m, double height_m, double min_cell_m) {
+    CellGrid g;
+    g.nx = count(width_m, min_cell_m);
+    g.ny = count(height_m, min_cell_m);
+    g.cell_dx_m = width_m / g.nx;
+    g.cell_dy_m = height_m / g.ny;
+    return g;
+  }
+
+  KOKKOS_INLINE_FUNCTION int cell_count() const { return nx * ny; }
+  KOKKOS_INLINE_FUNCTION int column_of(double x_m) const {
+    return clamp_to(int(math::floor(x_m / cell_dx_m)), 0, nx - 1);
+  }
+  KOKKOS_INLINE_FUNCTION int row_of(double y_m) const { return clamp_to(int(math::floor(y_m / cell_dy_m)), 0, ny - 1); }
+  KOKKOS_INLINE_FUNCTION int cell_of(double x_m, double y_m) const { return row_of(y_m) * nx + column_of(x_m); }
+
+ private:
+  static int count(double length_m, double min_cell_m) {
+    const int n = int(length_m / min_cell_m);
+    return n < 1 ? 1 : n;
+  }
+};
+
+template <class MemorySpace>
+struct CellBins {
+  using IndexView = Kokkos::View<int*, MemorySpace>;
+  CellGrid grid;
+  IndexView cell_of_grain;  ///< [N] cell of each grain
+  IndexView offset;         ///< [cells + 1] CSR offsets into sorted_grain
+  IndexView sorted_grain;   ///< [N] grain indices, by cell, increasing within a cell
+
+  KOKKOS_INLINE_FUNCTION int count(int cell) const { return offset(cell + 1) - offset(cell); }
+};
+
+/// Bins `positions` (N×2, metres) into `grid`. Reuses the Views of `bins` when their sizes fit.
+template <class ExecSpace, class Positions>
+void bin_grains(const Positions& positions, const CellGrid& grid, CellBins<typename ExecSpace::memory_space>& bins) {
+  using Policy = Kokkos::RangePolicy<ExecSpace>;
+  const int n = int(positions.extent(0));
+  const int cells = grid.cell_count();
+  if (int(bins.cell_of_grain.extent(0)) != n) {
+    bins.cell_of_grain = decltype(bins.cell_of_grain)("cell_of_grain", n);
+    bins.sorted_grain = decltype(bins.sorted_grain)("sorted_grain", n);
+  }
+  if (int(bins.offset.extent(0)) != cells + 1) bins.offset = decltype(bins.offset)("cell_offset", cells + 1);
+  bins.grid = grid;
+
+  auto cell_of_grain = bins.cell_of_grain;
+  auto offset = bins.offset;
+  auto sorted = bins.sorted_grain;
+  Kokkos::deep_copy(offset, 0);
+  Kokkos::View<std::int64_t*, typename ExecSpace::memory_space> keys("cell_keys", n);
+  Kokkos::parallel_for(
+      "grt::bin_grains::assign", Policy(0, n), KOKKOS_LAMBDA(const int i) {
+        const int c = grid.cell_of(positions(i, 0), positions(i, 1));
+        cell_of_grain(i) = c;
+        keys(i) = std::int64_t(c) * n + i;
+        Kokkos::atomic_fetch_add(&offset(c + 1), 1);
+      });
+  Kokkos::parallel_scan(
+      "grt::bin_grains::scan", Policy(0, cells + 1), KOKKOS_LAMBDA(const int c, int& partial, const bool final) {
+        partial += offset(c);
+        if (final) offset(c) = partial;
+      });
+  if (n > 0) Kokkos::sort(keys);
+  Kokkos::parallel_for(
+      "grt::bin_grains::order", Policy(0, n), KOKKOS_LAMBDA(const int k) { sorted(k) = int(keys(k) % n); });
+}
+
+/// Permutation that puts grains in cell order: new grain k is old grain permutation(k).
+/// Apply it with permute_rows to every per-grain View, then rebin.
+template <class ExecSpace, class View>
+View permute_rows(const View& source, const Kokkos::View<int*, typename ExecSpace::memory_space>& permutation) {
+  View result(Kokkos::view_alloc(source.label(), Kokkos::WithoutInitializing), source.layout());
+  const int n = int(permutation.extent(0));
+  if constexpr (View::rank == 1) {
+    Kokkos::parallel_for(
+        "grt::permute_rows", Kokkos::RangePolicy<ExecSpace>(0, n),
+        KOKKOS_LAMBDA(const int k) { result(k) = source(permutation(k)); });
+  } else {
+    Kokkos::parallel_for(
+        "grt::permute_rows", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(const int k) {
+          for (int d = 0; d < int(source.extent(1)); ++d) result(k, d) = source(permutation(k), d);
+        });
+  }
+  return result;
+}
+
+}  // namespace grt

@@ -1,0 +1,35 @@
+#pragma once
+// Grain state on a memory space: structure of arrays, one entry per grain. 2D disks treated
+// as spheres for volume and mass (DESIGN.md §1): V = π d³/6, m = ρ_s V.
+
+#include <Kokkos_Core.hpp>
+
+#include <string>
+
+#include "kernels/precision.hpp"
+
+namespace grt {
+
+template <class MemorySpace>
+struct Grains {
+  using Vector = Kokkos::View<Real* [2], MemorySpace>;
+  using Scalar = Kokkos::View<Real*, MemorySpace>;
+
+  Vector position_m;    ///< (x, y) of the centre
+  Vector velocity_mps;  ///< (vx, vy)
+  Scalar diameter_m;
+  Scalar volume_m3;        ///< π d³ / 6
+  Scalar inv_mass_per_kg;  ///< 1 / (ρ_s V)
+
+  Grains() = default;
+  explicit Grains(std::size_t n, const std::string& label = "grains")
+      : position_m(label + "_position", n),
+        velocity_mps(label + "_velocity", n),
+        diameter_m(label + "_diameter", n),
+        volume_m3(label + "_volume", n),
+        inv_mass_per_kg(label + "_inv_mass", n) {}
+
+  std::size_t size() const { return position_m.extent(0); }
+};
+
+}  // namespace grt
