@@ -14,9 +14,10 @@ set(GRT_PRECISION "double" CACHE STRING "Floating-point type of grain and field 
 set_property(CACHE GRT_PRECISION PROPERTY STRINGS double float)
 set(GRT_SANITIZE "" CACHE STRING "Sanitizers for Debug builds, e.g. address,undefined")
 
-# scripts/setup.sh builds Kokkos into this prefix; Kokkos_ROOT (CMake or environment) wins.
+# scripts/setup.sh builds Kokkos into GRT_KOKKOS_PREFIX or this default prefix; Kokkos_ROOT
+# (CMake or environment) wins over both.
 set(GRT_DEFAULT_KOKKOS_PREFIX "/opt/grt-kokkos/kokkos-3.4.1")
-find_package(Kokkos 3.4 REQUIRED HINTS "${GRT_DEFAULT_KOKKOS_PREFIX}")
+find_package(Kokkos 3.4 REQUIRED HINTS "$ENV{GRT_KOKKOS_PREFIX}" "${GRT_DEFAULT_KOKKOS_PREFIX}")
 message(STATUS "Kokkos ${Kokkos_VERSION} from ${Kokkos_DIR}, devices: ${Kokkos_DEVICES}")
 
 include(GrtCompileOptions)
