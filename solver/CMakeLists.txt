@@ -6,6 +6,9 @@ find_package(tomlplusplus REQUIRED)
 
 add_library(grt_solver STATIC
   build_info.cpp
+  interrupt.cpp
+  phase_timer.cpp
+  progress.cpp
   runtime.cpp
   "${GRT_BUILD_INFO_CPP}")
 add_library(grt::solver ALIAS grt_solver)
