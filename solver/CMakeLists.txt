@@ -6,6 +6,7 @@ find_package(tomlplusplus REQUIRED)
 
 add_library(grt_solver STATIC
   build_info.cpp
+  grain_placement.cpp
   interrupt.cpp
   phase_timer.cpp
   progress.cpp

@@ -19,4 +19,5 @@ function(grt_add_test name)
 endfunction()
 
 grt_add_test(test_harness test_harness.cpp test_reductions.cpp test_progress.cpp)
+grt_add_test(test_solver test_grain_placement.cpp)
 grt_add_test(test_kernels test_cell_binning.cpp test_node_grid.cpp)
