@@ -5,8 +5,12 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(tomlplusplus REQUIRED)
 
 add_library(grt_solver STATIC
+  analysis_field.cpp
   build_info.cpp
+  frame_analysis.cpp
+  interface.cpp
   runtime.cpp
+  spectrum.cpp
   "${GRT_BUILD_INFO_CPP}")
 add_library(grt::solver ALIAS grt_solver)
 add_dependencies(grt_solver grt_git_revision)
