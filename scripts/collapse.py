@@ -1,0 +1,55 @@
+#!/usr/bin/python3
+"""The data collapse of the paper's Fig. 4: d·<k>(t) of several runs of different grain
+diameter d on one plot, <k>(t) itself in the inset. One PNG.
+
+    scripts/collapse.py run_070um.h5 run_140um.h5 ... [-o collapse.png]
+
+<k> comes from each file's /analysis group, or is computed from /fields/solid_fraction
+(scripts/grt_analysis.py, docs/analysis.md); d from the root attribute grain_diameter_m.
+"""
+
+import argparse
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+import grt_analysis  # noqa: E402
+
+PER_MM = 1e-3  # 1/m to 1/mm
+
+
+def collapse(runs, path):
+    fig, ax = plt.subplots(figsize=(6.4, 4.8), constrained_layout=True)
+    inset = ax.inset_axes([0.58, 0.56, 0.39, 0.4])
+    colours = plt.cm.plasma([0.85 * i / max(len(runs) - 1, 1) for i in range(len(runs))])
+    for colour, run in zip(colours, runs):
+        label = f"d = {run.grain_diameter_m * 1e6:.0f} µm"
+        ax.plot(run.time_s, run.grain_diameter_m * run.mean_k_per_m, color=colour, lw=1.4, label=label)
+        inset.plot(run.time_s, run.mean_k_per_m * PER_MM, color=colour, lw=1.0)
+    ax.set(xlabel="t (s)", ylabel=r"$d\,\langle k\rangle$", ylim=(0, None),
+           title=r"Data collapse of $d\,\langle k\rangle$")
+    ax.legend(loc="lower left", fontsize=8, title="grain diameter", title_fontsize=8)
+    inset.set_xlabel("t (s)", fontsize=7)
+    inset.set_ylabel(r"$\langle k\rangle$ (1/mm)", fontsize=7)
+    inset.set_ylim(0, None)
+    inset.tick_params(labelsize=7)
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("runs", nargs="+", help="grt-kokkos HDF5 output files of different grain diameters")
+    parser.add_argument("-o", "--output", default="collapse.png", help="PNG to write (default: collapse.png)")
+    parser.add_argument("--threshold", type=float,
+                        help="interface threshold when computing the analysis (default: each file's, else 0.3)")
+    args = parser.parse_args()
+    runs = sorted((grt_analysis.Run(p, args.threshold) for p in args.runs), key=lambda r: r.grain_diameter_m)
+    collapse(runs, args.output)
+    print(f"wrote {args.output} ({len(runs)} runs)")
+
+
+if __name__ == "__main__":
+    main()
