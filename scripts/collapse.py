@@ -10,14 +10,8 @@ diameter d on one plot, <k>(t) itself in the inset. One PNG.
 
 import argparse
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-import grt_analysis  # noqa: E402
-
-PER_MM = 1e-3  # 1/m to 1/mm
+import grt_analysis
+from grt_plots import MEAN_K, PER_MM, add_threshold_option, finish_inset, plt, save
 
 
 def collapse(runs, path):
@@ -28,23 +22,18 @@ def collapse(runs, path):
         label = f"d = {run.grain_diameter_m * 1e6:.0f} µm"
         ax.plot(run.time_s, run.grain_diameter_m * run.mean_k_per_m, color=colour, lw=1.4, label=label)
         inset.plot(run.time_s, run.mean_k_per_m * PER_MM, color=colour, lw=1.0)
-    ax.set(xlabel="t (s)", ylabel=r"$d\,\langle k\rangle$", ylim=(0, None),
+    ax.set(xlabel="t (s)", ylabel=r"$d\,$" + MEAN_K, ylim=(0, None),
            title=r"Data collapse of $d\,\langle k\rangle$")
     ax.legend(loc="lower left", fontsize=8, title="grain diameter", title_fontsize=8)
-    inset.set_xlabel("t (s)", fontsize=7)
-    inset.set_ylabel(r"$\langle k\rangle$ (1/mm)", fontsize=7)
-    inset.set_ylim(0, None)
-    inset.tick_params(labelsize=7)
-    fig.savefig(path, dpi=150)
-    plt.close(fig)
+    finish_inset(inset, MEAN_K + " (1/mm)")
+    save(fig, path)
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("runs", nargs="+", help="grt-kokkos HDF5 output files of different grain diameters")
     parser.add_argument("-o", "--output", default="collapse.png", help="PNG to write (default: collapse.png)")
-    parser.add_argument("--threshold", type=float,
-                        help="interface threshold when computing the analysis (default: each file's, else 0.3)")
+    add_threshold_option(parser)
     args = parser.parse_args()
     runs = sorted((grt_analysis.Run(p, args.threshold) for p in args.runs), key=lambda r: r.grain_diameter_m)
     collapse(runs, args.output)

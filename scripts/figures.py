@@ -16,17 +16,10 @@ import argparse
 import pathlib
 
 import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-import grt_analysis  # noqa: E402
-
-MM = 1e3  # metres to millimetres
-PER_MM = 1e-3  # 1/m to 1/mm
-MEAN_K = r"$\langle k\rangle$"
-SIGMA_K = r"$\sigma_k$"
+import grt_analysis
+from grt_plots import MEAN_K, MM, PER_MM, SIGMA_K, add_threshold_option, finish_inset, plt, save
 
 
 def evenly_spaced_frames(count, wanted):
@@ -60,8 +53,7 @@ def snapshot(run, time_s, path):
     ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
     fig.colorbar(image, ax=ax, label="solid fraction ρ", shrink=0.8)
     fig.suptitle(title(run, "Solid fraction"), fontsize=9)
-    fig.savefig(path, dpi=150)
-    plt.close(fig)
+    save(fig, path)
 
 
 def nice_length(upper):
@@ -91,8 +83,7 @@ def interface_evolution(run, path, count=30):
     ax.set(xlabel="x (mm)", ylabel="t (s)", xlim=(x_mm[0], x_mm[-1]),
            title=title(run, "Interface evolution") + "\neach interface y(x) − mean drawn at its time, to the scale bar")
     ax.title.set_fontsize(9)
-    fig.savefig(path, dpi=150)
-    plt.close(fig)
+    save(fig, path)
 
 
 def interface_spectra(run, path, count=15):
@@ -114,14 +105,14 @@ def interface_spectra(run, path, count=15):
         ax.plot(k_mm[m], power_mm2[m], "o", mfc="none", mec=colour, ms=8, mew=1.5)
     ax.plot([], [], "o", mfc="none", mec="k", label="maximum")
     if highest_mm2 > 0:
-        ax.set_ylim(1e-7 * highest_mm2, 3 * highest_mm2)  # seven decades below the highest peak
-    ax.set(xscale="log", yscale="log", xlabel="k (1/mm)", ylabel="interface power S(k) (mm²)",
-           title=title(run, "Interface power spectra"))
+        ax.set(xscale="log", yscale="log", ylim=(1e-7 * highest_mm2, 3 * highest_mm2))  # seven decades
+    else:
+        ax.text(0.5, 0.5, "every interface is flat: no structure", ha="center", transform=ax.transAxes)
+    ax.set(xlabel="k (1/mm)", ylabel="interface power S(k) (mm²)", title=title(run, "Interface power spectra"))
     ax.title.set_fontsize(9)
     ax.legend(loc="lower left", fontsize=8)
     fig.colorbar(mappable, ax=ax, label="t (s)")
-    fig.savefig(path, dpi=150)
-    plt.close(fig)
+    save(fig, path)
 
 
 def mean_k(run, path):
@@ -130,17 +121,15 @@ def mean_k(run, path):
             label=MEAN_K + r" of $\bar S(k)$ (all rows of ρ)")
     ax.plot(run.time_s, run.interface_peak_k_per_m * PER_MM, ".", color="0.5", ms=4,
             label="maximum of the interface spectrum")
+    if not np.isfinite(run.mean_k_per_m).any():
+        ax.text(0.5, 0.5, "ρ is flat in every frame: no structure", ha="center", transform=ax.transAxes)
     ax.set(xlabel="t (s)", ylabel=MEAN_K + " (1/mm)", ylim=(0, None), title=title(run, "Mean wave number"))
     ax.title.set_fontsize(9)
     ax.legend(loc="center right", bbox_to_anchor=(0.98, 0.42), fontsize=8)
     inset = ax.inset_axes([0.6, 0.6, 0.37, 0.35])
     inset.plot(run.time_s, run.sigma_k_per_m * PER_MM, color="tab:orange", lw=1.2)
-    inset.set_xlabel("t (s)", fontsize=7)
-    inset.set_ylabel(SIGMA_K + " (1/mm)", fontsize=7)
-    inset.set_ylim(0, None)
-    inset.tick_params(labelsize=7)
-    fig.savefig(path, dpi=150)
-    plt.close(fig)
+    finish_inset(inset, SIGMA_K + " (1/mm)")
+    save(fig, path)
 
 
 def main():
@@ -148,8 +137,7 @@ def main():
     parser.add_argument("run", help="a grt-kokkos HDF5 output file")
     parser.add_argument("--out-dir", help="where the PNGs go (default: next to the run file)")
     parser.add_argument("--time", type=float, default=0.2, help="time of the snapshot, s (nearest frame)")
-    parser.add_argument("--threshold", type=float,
-                        help="interface threshold when computing the analysis (default: the file's, else 0.3)")
+    add_threshold_option(parser)
     args = parser.parse_args()
     run = grt_analysis.Run(args.run, args.threshold)
     source = pathlib.Path(args.run)
