@@ -5,12 +5,16 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(tomlplusplus REQUIRED)
 
 add_library(grt_solver STATIC
+  analysis_field.cpp
   build_info.cpp
+  frame_analysis.cpp
   grain_placement.cpp
+  interface.cpp
   interrupt.cpp
   phase_timer.cpp
   progress.cpp
   runtime.cpp
+  spectrum.cpp
   "${GRT_BUILD_INFO_CPP}")
 add_library(grt::solver ALIAS grt_solver)
 add_dependencies(grt_solver grt_git_revision)
