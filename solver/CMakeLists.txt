@@ -4,10 +4,27 @@ find_package(FFTW3 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(tomlplusplus REQUIRED)
 
+# The built-in scene is scenes/default.toml, compiled in: one source for the file and the program.
+set(GRT_DEFAULT_SCENE_TOML "${PROJECT_SOURCE_DIR}/scenes/default.toml")
+set(GRT_DEFAULT_SCENE_CPP "${CMAKE_BINARY_DIR}/generated/default_scene_toml.cpp")
+add_custom_command(
+  OUTPUT "${GRT_DEFAULT_SCENE_CPP}"
+  COMMAND "${CMAKE_COMMAND}"
+    -DINPUT=${GRT_DEFAULT_SCENE_TOML}
+    -DOUTPUT=${GRT_DEFAULT_SCENE_CPP}
+    -DSYMBOL=grt::embedded::default_scene_toml
+    -P "${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake"
+  DEPENDS "${GRT_DEFAULT_SCENE_TOML}" "${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake"
+  COMMENT "Embedding scenes/default.toml"
+  VERBATIM)
+
 add_library(grt_solver STATIC
   build_info.cpp
   runtime.cpp
-  "${GRT_BUILD_INFO_CPP}")
+  scene.cpp
+  scene_parse.cpp
+  "${GRT_BUILD_INFO_CPP}"
+  "${GRT_DEFAULT_SCENE_CPP}")
 add_library(grt::solver ALIAS grt_solver)
 add_dependencies(grt_solver grt_git_revision)
 target_link_libraries(grt_solver
