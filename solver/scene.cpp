@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <type_traits>
 
 #include "solver/scene_fields.hpp"
@@ -86,6 +87,11 @@ void check_range(const Field& field, const T& value, const Origins& origins) {
     if (!field.range.contains(double(value)))
       reject(origins, field.key, toml_value(value) + " is out of range; allowed: " + field.range.describe());
   }
+}
+/// A seed must be a TOML integer, which is signed 64-bit, to be written and read back.
+void check_range(const Field& field, std::uint64_t value, const Origins& origins) {
+  if (value > std::uint64_t(std::numeric_limits<std::int64_t>::max()))
+    reject(origins, field.key, std::to_string(value) + " is out of range; allowed: an integer in [0, 2^63 - 1]");
 }
 template <class T>
 void check_range(const Field& field, const std::optional<T>& value, const Origins& origins) {

@@ -70,7 +70,7 @@ struct Scene {
   };
   struct Gravity {
     double x_m_s2 = 0.0;
-    double y_m_s2 = -9.81;
+    double y_m_s2 = -9.81;  ///< must be < 0: the packing settles against the top wall
   };
   struct Time {
     double end_s = 0.0;  ///< simulated time after the packing. Required.

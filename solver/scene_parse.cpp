@@ -81,11 +81,11 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 
 /// "allowed: a, b, c (did you mean b?)" for a misspelt `name` among `allowed`.
 std::string allowed_names(std::string_view name, const std::vector<std::string_view>& allowed) {
-  std::string out = "allowed: ";
+  std::string out = "allowed:";
   std::string_view closest;
   std::size_t closest_distance = 3;  // suggest only near misses
   for (const auto candidate : allowed) {
-    out += (out.size() > 9 ? ", " : "") + std::string(candidate);
+    out += (candidate == allowed.front() ? " " : ", ") + std::string(candidate);
     const std::size_t distance = edit_distance(name, candidate);
     if (distance < closest_distance) closest = candidate, closest_distance = distance;
   }
@@ -159,7 +159,7 @@ struct Reader<std::int64_t> {
   static std::string expected() { return "an integer"; }
 };
 
-/// TOML integers are signed 64-bit; the seed's range check rejects negative ones.
+/// The seed: a TOML integer (signed 64-bit) that is not negative.
 template <>
 struct Reader<std::uint64_t> {
   static constexpr bool takes_string = false;

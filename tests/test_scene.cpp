@@ -271,6 +271,9 @@ TEST(Scene, AnOverrideOfTheGrainAmountReplacesTheOtherWay) {
 TEST(Scene, ValidateSceneChecksScenesBuiltInCode) {
   grt::Scene scene = grt::default_scene();
   EXPECT_NO_THROW(grt::validate_scene(scene));
+  scene.grains.seed = std::uint64_t(1) << 63;  // not a TOML integer
+  EXPECT_THROW(grt::validate_scene(scene), grt::SceneError);
+  scene.grains.seed = 1;
   scene.contacts.overlap_recovery = 0.0;
   try {
     grt::validate_scene(scene);
