@@ -87,6 +87,7 @@ struct Scene {
     std::int64_t max_iterations = 200;  ///< sweeps per step
     double alert_distance_d = 0.2;      ///< contacts are pairs with gap below this
     double overlap_recovery = 0.2;      ///< fraction of an overlap removed per step
+    double max_overlap_d = 0.2;         ///< an overlap above this stops the run as failed
   };
   struct Pressure {
     PressureMethod method = PressureMethod::multigrid;

@@ -331,6 +331,7 @@ grt::Scene random_scene(std::mt19937_64& rng) {
   s.contacts.max_iterations = integer(1, 100000);
   s.contacts.alert_distance_d = uniform(0, 1);
   s.contacts.overlap_recovery = uniform(0.01, 1.0);
+  s.contacts.max_overlap_d = uniform(0.01, 1.0);
   const grt::PressureMethod methods[] = {grt::PressureMethod::multigrid, grt::PressureMethod::mgcg,
                                          grt::PressureMethod::gauss_seidel, grt::PressureMethod::jacobi};
   s.pressure.method = methods[integer(0, 3)];
@@ -377,6 +378,7 @@ void expect_identical(const grt::Scene& a, const grt::Scene& b) {
   EXPECT_EQ(a.contacts.max_iterations, b.contacts.max_iterations);
   EXPECT_EQ(a.contacts.alert_distance_d, b.contacts.alert_distance_d);
   EXPECT_EQ(a.contacts.overlap_recovery, b.contacts.overlap_recovery);
+  EXPECT_EQ(a.contacts.max_overlap_d, b.contacts.max_overlap_d);
   EXPECT_EQ(a.pressure.method, b.pressure.method);
   EXPECT_EQ(a.pressure.tolerance, b.pressure.tolerance);
   EXPECT_EQ(a.pressure.max_iterations, b.pressure.max_iterations);
@@ -415,7 +417,7 @@ TEST(Scene, ToTomlWritesEveryKey) {
     EXPECT_NE(text.find(line, at), std::string::npos) << key << " missing in\n" << text;
   }
   // A new key must be added to random_scene and expect_identical above, and to docs/scenes.md.
-  EXPECT_EQ(grt::scene_keys().size(), 39u);
+  EXPECT_EQ(grt::scene_keys().size(), 40u);
 }
 
 TEST(Scene, EqualityNoticesChanges) {
