@@ -32,4 +32,22 @@ struct Grains {
   std::size_t size() const { return position_m.extent(0); }
 };
 
+KOKKOS_INLINE_FUNCTION double sphere_volume_m3(double diameter_m) {
+  return 3.14159265358979323846 / 6.0 * diameter_m * diameter_m * diameter_m;
+}
+
+/// volume = π d³/6 and inverse mass 1/(ρ_s V) from the diameters.
+template <class ExecSpace>
+void set_mass_properties(const Grains<typename ExecSpace::memory_space>& grains, double density_kgpm3) {
+  const auto d = grains.diameter_m;
+  const auto volume = grains.volume_m3;
+  const auto inv_mass = grains.inv_mass_per_kg;
+  Kokkos::parallel_for(
+      "grt::set_mass_properties", Kokkos::RangePolicy<ExecSpace>(0, grains.size()), KOKKOS_LAMBDA(const int i) {
+        const double v = sphere_volume_m3(d(i));
+        volume(i) = Real(v);
+        inv_mass(i) = Real(1.0 / (density_kgpm3 * v));
+      });
+}
+
 }  // namespace grt

@@ -21,6 +21,11 @@ add_custom_command(
 add_library(grt_solver STATIC
   analysis_field.cpp
   build_info.cpp
+  contact_stage.cpp
+  gas_stage.cpp
+  initial_packing.cpp
+  simulation.cpp
+  time_step_control.cpp
   frame_analysis.cpp
   grain_placement.cpp
   interface.cpp

@@ -4,6 +4,10 @@
 
 namespace grt {
 
+PhaseTimer::PhaseTimer(const std::vector<std::string>& names) {
+  for (const auto& name : names) phases_.push_back({name, 0.0, 0});
+}
+
 PhaseTimer::Phase& PhaseTimer::phase(const std::string& name) {
   for (auto& p : phases_)
     if (p.name == name) return p;

@@ -18,6 +18,10 @@ class PhaseTimer {
     long calls = 0;
   };
 
+  PhaseTimer() = default;
+  /// Phases listed in report order from the start, so one that never runs reports 0 s.
+  explicit PhaseTimer(const std::vector<std::string>& names);
+
   /// Runs work() and adds its fenced wall time to the phase `name` (created on first use;
   /// phases are reported in the order first used).
   template <class Work>

@@ -1,0 +1,65 @@
+#pragma once
+// The contact half of the time step: bins → contacts (with warm-start impulses carried over by
+// contact key) → projected sweeps. Owns the bins, the contact lists of this step and the last,
+// and the impulses, so their storage is reused from step to step.
+
+#include <Kokkos_Core.hpp>
+
+#include <cstdint>
+#include <vector>
+
+#include "kernels/cell_binning.hpp"
+#include "kernels/contact_detection.hpp"
+#include "kernels/contact_projection.hpp"
+#include "kernels/grains.hpp"
+
+namespace grt {
+
+struct ContactStageSettings {
+  double width_m = 0.0, height_m = 0.0;
+  double max_diameter_m = 0.0;
+  double alert_distance_m = 0.0;
+  ProjectionSettings projection;  ///< dt_s is set per step
+};
+
+/// Warm-start impulses in a portable form (checkpoints): contact keys and impulses.
+struct ContactMemory {
+  std::vector<std::int64_t> key;
+  std::vector<double> impulse_Ns;
+};
+
+template <class ExecSpace>
+class ContactStage {
+ public:
+  using Mem = typename ExecSpace::memory_space;
+
+  explicit ContactStage(const ContactStageSettings& settings);
+
+  /// Bins the grains and finds their contacts; warm-starts the impulses from the last call.
+  void detect(const Grains<Mem>& grains);
+
+  /// Solves the contact impulses for free velocities `free_velocity_mps` over `dt_s`, writing
+  /// the corrected velocities into grains.velocity_mps.
+  ProjectionReport project(const Grains<Mem>& grains, const typename Grains<Mem>::Vector& free_velocity_mps,
+                           double dt_s);
+
+  /// Largest overlap −gap over the contacts found by the last detect() (m; 0 if none).
+  double max_overlap_m() const;
+  /// Σ of the impulses on grain–wall contacts of `wall` from the last project() (N·s).
+  double wall_impulse_Ns(Wall wall) const;
+  int contact_count() const { return current_.count; }
+
+  ContactMemory memory() const;
+  /// Restores warm-start impulses (e.g. from a checkpoint) for the next detect().
+  void restore(const ContactMemory& memory);
+
+ private:
+  ContactStageSettings settings_;
+  CellGrid cells_;
+  CellBins<Mem> bins_;
+  Contacts<Mem> current_, previous_;
+  ImpulseView<Mem> impulse_, previous_impulse_;
+  ProjectionWorkspace<Mem> workspace_;
+};
+
+}  // namespace grt

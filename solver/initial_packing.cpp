@@ -1,0 +1,73 @@
+#include "solver/initial_packing.hpp"
+
+#include <Kokkos_Core.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "solver/simulation.hpp"
+
+namespace grt {
+namespace {
+
+constexpr int energy_check_interval = 20;  ///< steps between kinetic energy checks
+
+PlacementRequest placement_request(const Scene& scene) {
+  PlacementRequest r;
+  r.width_m = scene.cell.width_m;
+  r.height_m = scene.cell.height_m;
+  r.count = resolved_grain_count(scene);
+  r.mean_diameter_m = scene.grains.diameter_m;
+  r.polydispersity = scene.grains.polydispersity;
+  return r;
+}
+
+/// The scene for settling: no gas, gravity towards the top wall.
+SimulationPhysics settling_physics(const Scene& scene) {
+  SimulationPhysics p;
+  p.gas_enabled = false;
+  p.gravity_x_mps2 = -scene.gravity.x_m_s2;
+  p.gravity_y_mps2 = -scene.gravity.y_m_s2;
+  return p;
+}
+
+PlacedGrains grains_of(const SimulationSnapshot& s) {
+  PlacedGrains g;
+  for (std::size_t i = 0; i < s.diameter_m.size(); ++i) {
+    g.x_m.push_back(s.position_m[2 * i]);
+    g.y_m.push_back(s.position_m[2 * i + 1]);
+    g.diameter_m.push_back(s.diameter_m[i]);
+  }
+  return g;
+}
+
+}  // namespace
+
+PackingResult make_packing(const Scene& scene, const PackingProgress& progress) {
+  std::mt19937_64 rng(scene.grains.seed);
+  const PlacedGrains loose = place_grains_on_lattice(placement_request(scene), rng);
+
+  const double g = std::hypot(scene.gravity.x_m_s2, scene.gravity.y_m_s2);
+  const double mean_mass_kg = scene.grains.density_kg_m3 * sphere_volume_m3(scene.grains.diameter_m);
+  const double energy_unit_J = mean_mass_kg * g * scene.grains.diameter_m * double(loose.diameter_m.size());
+
+  Simulation<Kokkos::DefaultExecutionSpace> sim(scene, settling_physics(scene), loose);
+  PackingResult result;
+  while (sim.time_s() < scene.packing.max_time_s) {
+    sim.advance();
+    if (sim.step() % energy_check_interval != 0) continue;
+    result.final_energy_mgd = sim.kinetic_energy_J() / energy_unit_J;
+    if (progress) progress(sim.time_s(), result.final_energy_mgd);
+    // The grains start at rest: wait until they have fallen before judging them settled.
+    if (sim.step() > energy_check_interval && result.final_energy_mgd < scene.packing.settled_kinetic_energy_mgd) {
+      result.settled = true;
+      break;
+    }
+  }
+  result.settle_time_s = sim.time_s();
+  result.steps = sim.step();
+  result.grains = grains_of(sim.snapshot());
+  return result;
+}
+
+}  // namespace grt
