@@ -36,6 +36,17 @@ struct CellGrid {
     return g;
   }
 
+  /// Exactly nx × ny cells of cell_dx × cell_dy from the origin, e.g. the cells between the nodes
+  /// of a node grid (see cells_between_nodes in particle_to_grid.hpp).
+  static CellGrid with_cells(int nx, int ny, double cell_dx_m, double cell_dy_m) {
+    CellGrid g;
+    g.nx = nx;
+    g.ny = ny;
+    g.cell_dx_m = cell_dx_m;
+    g.cell_dy_m = cell_dy_m;
+    return g;
+  }
+
   KOKKOS_INLINE_FUNCTION int cell_count() const { return nx * ny; }
   KOKKOS_INLINE_FUNCTION int column_of(double x_m) const {
     return clamp_to(int(math::floor(x_m / cell_dx_m)), 0, nx - 1);
