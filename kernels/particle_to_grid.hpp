@@ -40,19 +40,28 @@ struct BilinearWeights {
   }
 };
 
-/// The cloud-in-cell weights of a point (x, y) in `cells` (metres), shared by both directions of
-/// the grain–grid coupling. The cell is the one bin_grains assigns (CellGrid::column_of/row_of),
-/// so the weights always belong to the cell a grain is binned in. A point on an inner cell edge
-/// has weight 0 on the far side, so it does not matter which of the two cells it is in; a point
-/// on (or beyond) a wall lies in the edge cell with its fraction clamped to [0, 1]: a grain on
-/// x = W gives all its x-weight to the last column of nodes.
-KOKKOS_INLINE_FUNCTION BilinearWeights bilinear_weights(const CellGrid& cells, double x_m, double y_m) {
+/// The cloud-in-cell weights of a point (x, y) (metres) in cell (column, row) of `cells`: the one
+/// function behind both directions of the grain–grid coupling. The fractions are clamped to
+/// [0, 1], so a point on (or beyond) a wall, in its edge cell, weighs on the wall nodes only.
+/// (Multiplying by the reciprocal spacing, hoisted out of the loops, is cheaper than dividing on
+/// every visit; it may put a point on a cell edge a rounding outside its cell, which the clamp
+/// absorbs.)
+KOKKOS_INLINE_FUNCTION BilinearWeights bilinear_weights_in_cell(const CellGrid& cells, int column, int row, double x_m,
+                                                                double y_m) {
   BilinearWeights w;
-  w.column = cells.column_of(x_m);
-  w.row = cells.row_of(y_m);
-  w.fraction_x = clamp_to(x_m / cells.cell_dx_m - w.column, 0.0, 1.0);
-  w.fraction_y = clamp_to(y_m / cells.cell_dy_m - w.row, 0.0, 1.0);
+  w.column = column;
+  w.row = row;
+  w.fraction_x = clamp_to(x_m * (1.0 / cells.cell_dx_m) - column, 0.0, 1.0);
+  w.fraction_y = clamp_to(y_m * (1.0 / cells.cell_dy_m) - row, 0.0, 1.0);
   return w;
+}
+
+/// The weights of (x, y) in the cell bin_grains assigns it (CellGrid::column_of/row_of), so a
+/// grain's weights always belong to the cell it is binned in. A point on an inner cell edge has
+/// weight 0 on the far side, so it does not matter which of the two cells it is in; a grain on
+/// x = W is in the last column of cells and gives all its x-weight to the last column of nodes.
+KOKKOS_INLINE_FUNCTION BilinearWeights bilinear_weights(const CellGrid& cells, double x_m, double y_m) {
+  return bilinear_weights_in_cell(cells, cells.column_of(x_m), cells.row_of(y_m), x_m, y_m);
 }
 
 /// How solid fraction is computed from grain sizes. The grains are spheres for volume and mass
@@ -115,7 +124,8 @@ void smooth_grains_to_nodes(const NodeGrid& grid, const Grains<typename ExecSpac
             const int cell = cy * cells.nx + cx;
             for (int k = offset(cell); k < offset(cell + 1); ++k) {
               const int g = sorted(k);
-              const double w = bilinear_weights(cells, position(g, 0), position(g, 1)).weight(i - cx, j - cy);
+              const double w =
+                  bilinear_weights_in_cell(cells, cx, cy, position(g, 0), position(g, 1)).weight(i - cx, j - cy);
               const double wv = w * volume(g);
               weighted_volume += wv;
               momentum_x += wv * velocity(g, 0);
