@@ -72,10 +72,12 @@ KOKKOS_INLINE_FUNCTION double interpolate_at(const Field& field, const BilinearW
 ///
 /// `solid_fraction` is ρ on the nodes (from smooth_grains_to_nodes), `solid_density_kgpm3` is ρ_s.
 /// The floor guards the division only: when ρ was smoothed from these same grains it is never
-/// reached for a floor below V_i / (4 A d̄) — grain i alone gives its nodes ρ_n ≥ w_in V_i / (A_n d̄),
-/// hence ρ(x_i) ≥ Σ_n w_in² V_i / (A_n d̄) ≥ V_i / (4 dx dy d̄), about 0.02 for d_i = d̄ and
-/// Δ = 2.5 d̄. It matters for grains on a ρ that did not come from them (an empty node region, a
-/// field from another step), where it caps the acceleration instead of dividing by ~0.
+/// reached for a floor below the grain's own share. With the monolayer conversion grain i alone
+/// gives its nodes ρ_n ≥ w_in V_i / (A_n d̄), hence ρ(x_i) ≥ Σ_n w_in² V_i / (A_n d̄) ≥
+/// V_i / (4 dx dy d̄) (Σ w² ≥ 1/4 for four weights summing to 1, A_n ≤ dx dy): about 0.02 for
+/// d_i = d̄ and Δ = 2.5 d̄ (with the area conversion π d_i² / (16 dx dy), 0.03). The floor matters
+/// for grains on a ρ that did not come from them (an empty node region, a field from another
+/// step), where it caps the acceleration instead of dividing by ~0.
 template <class ExecSpace>
 void gas_acceleration(const NodeGrid& grid, const typename Grains<typename ExecSpace::memory_space>::Vector& position_m,
                       const PressureGradient<typename ExecSpace::memory_space>& gradient,
