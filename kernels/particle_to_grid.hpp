@@ -43,16 +43,15 @@ struct BilinearWeights {
 /// The cloud-in-cell weights of a point (x, y) (metres) in cell (column, row) of `cells`: the one
 /// function behind both directions of the grain–grid coupling. The fractions are clamped to
 /// [0, 1], so a point on (or beyond) a wall, in its edge cell, weighs on the wall nodes only.
-/// (Multiplying by the reciprocal spacing, hoisted out of the loops, is cheaper than dividing on
-/// every visit; it may put a point on a cell edge a rounding outside its cell, which the clamp
-/// absorbs.)
+/// Inside the box, with the cell CellGrid assigns, x/dx − column is exact (Sterbenz), so a grain
+/// gets bit-identical weights in both directions and the clamp only acts on walls and beyond.
 KOKKOS_INLINE_FUNCTION BilinearWeights bilinear_weights_in_cell(const CellGrid& cells, int column, int row, double x_m,
                                                                 double y_m) {
   BilinearWeights w;
   w.column = column;
   w.row = row;
-  w.fraction_x = clamp_to(x_m * (1.0 / cells.cell_dx_m) - column, 0.0, 1.0);
-  w.fraction_y = clamp_to(y_m * (1.0 / cells.cell_dy_m) - row, 0.0, 1.0);
+  w.fraction_x = clamp_to(x_m / cells.cell_dx_m - column, 0.0, 1.0);
+  w.fraction_y = clamp_to(y_m / cells.cell_dy_m - row, 0.0, 1.0);
   return w;
 }
 
