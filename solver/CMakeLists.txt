@@ -6,6 +6,10 @@ find_package(tomlplusplus REQUIRED)
 
 add_library(grt_solver STATIC
   build_info.cpp
+  pressure_multigrid.cpp
+  pressure_solver.cpp
+  pressure_step.cpp
+  pressure_system.cpp
   runtime.cpp
   "${GRT_BUILD_INFO_CPP}")
 add_library(grt::solver ALIAS grt_solver)

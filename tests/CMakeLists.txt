@@ -20,3 +20,4 @@ endfunction()
 
 grt_add_test(test_harness test_harness.cpp test_reductions.cpp)
 grt_add_test(test_kernels test_cell_binning.cpp test_node_grid.cpp)
+grt_add_test(test_pressure test_stencil.cpp)
