@@ -22,16 +22,20 @@ add_library(grt_solver STATIC
   analysis_field.cpp
   build_info.cpp
   contact_stage.cpp
-  gas_stage.cpp
-  initial_packing.cpp
-  simulation.cpp
-  time_step_control.cpp
   frame_analysis.cpp
+  gas_stage.cpp
   grain_placement.cpp
+  initial_packing.cpp
   interface.cpp
   interrupt.cpp
   phase_timer.cpp
+  pressure_multigrid.cpp
+  pressure_solver.cpp
+  pressure_step.cpp
+  pressure_system.cpp
   progress.cpp
+  simulation.cpp
+  time_step_control.cpp
   runtime.cpp
   scene.cpp
   scene_parse.cpp
