@@ -18,6 +18,7 @@
 #include "kernels/kokkos_compat.hpp"
 #include "kernels/node_grid.hpp"
 #include "kernels/precision.hpp"
+#include "kernels/solid_fraction_conversion.hpp"
 
 namespace grt {
 
@@ -62,16 +63,6 @@ KOKKOS_INLINE_FUNCTION BilinearWeights bilinear_weights_in_cell(const CellGrid& 
 KOKKOS_INLINE_FUNCTION BilinearWeights bilinear_weights(const CellGrid& cells, double x_m, double y_m) {
   return bilinear_weights_in_cell(cells, cells.column_of(x_m), cells.row_of(y_m), x_m, y_m);
 }
-
-/// How solid fraction is computed from grain sizes. The grains are spheres for volume and mass
-/// (DESIGN.md §1) in a 2D model.
-enum class SolidFractionConversion {
-  /// ρ_n = Σ_i w_in V_i / (A_n · d̄): spheres in a layer one mean diameter d̄ thick. The default:
-  /// close-packed disks give ρ ≈ 0.6, a realistic 3D packing.
-  monolayer_of_spheres,
-  /// ρ_n = Σ_i w_in (π d_i² / 4) / A_n: the plain 2D area fraction of the disks.
-  area,
-};
 
 /// The grain fields on the nodes, indexed (j, i) like every NodeField.
 template <class MemorySpace>

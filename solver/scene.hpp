@@ -11,6 +11,8 @@
 #include <string_view>
 #include <vector>
 
+#include "kernels/solid_fraction_conversion.hpp"
+
 namespace grt {
 
 /// A scene that cannot be run: unknown key, wrong type, impossible value, bad override.
@@ -27,7 +29,6 @@ class SceneError : public std::runtime_error {
   std::string key_;
 };
 
-enum class SolidFractionConversion { monolayer, area };
 enum class TimeStepMode { fixed, adaptive };
 enum class ContactScheme { gauss_seidel, jacobi };
 enum class PressureMethod { multigrid, mgcg, gauss_seidel, jacobi };
@@ -65,7 +66,7 @@ struct Scene {
     double initial_pressure_Pa = 101325.0;  ///< P0: uniform at t = 0, reference of the overpressure
     double kozeny_constant = 180.0;         ///< C in κ = d² φ³ / (C (1 − φ)²)
     double solid_fraction_cutoff = 0.25;    ///< κ is evaluated at max(ρ, cutoff)
-    SolidFractionConversion solid_fraction_conversion = SolidFractionConversion::monolayer;
+    SolidFractionConversion solid_fraction_conversion = SolidFractionConversion::monolayer_of_spheres;
     double grid_spacing_d = 2.5;  ///< node spacing Δ in mean diameters
   };
   struct Gravity {

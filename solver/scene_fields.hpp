@@ -53,7 +53,7 @@ struct EnumNames;
 template <>
 struct EnumNames<SolidFractionConversion> {
   static constexpr std::pair<SolidFractionConversion, std::string_view> values[] = {
-      {SolidFractionConversion::monolayer, "monolayer"}, {SolidFractionConversion::area, "area"}};
+      {SolidFractionConversion::monolayer_of_spheres, "monolayer"}, {SolidFractionConversion::area, "area"}};
 };
 template <>
 struct EnumNames<TimeStepMode> {

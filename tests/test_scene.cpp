@@ -77,7 +77,7 @@ TEST(Scene, KeysNotGivenTakeTheDocumentedDefaults) {
   EXPECT_EQ(scene.gas.initial_pressure_Pa, 101325.0);
   EXPECT_EQ(scene.gas.kozeny_constant, 180.0);
   EXPECT_EQ(scene.gas.solid_fraction_cutoff, 0.25);
-  EXPECT_EQ(scene.gas.solid_fraction_conversion, grt::SolidFractionConversion::monolayer);
+  EXPECT_EQ(scene.gas.solid_fraction_conversion, grt::SolidFractionConversion::monolayer_of_spheres);
   EXPECT_EQ(scene.gas.grid_spacing_d, 2.5);
   EXPECT_EQ(scene.gravity.x_m_s2, 0.0);
   EXPECT_EQ(scene.gravity.y_m_s2, -9.81);
@@ -315,7 +315,7 @@ grt::Scene random_scene(std::mt19937_64& rng) {
   s.gas.kozeny_constant = uniform(100.0, 200.0);
   s.gas.solid_fraction_cutoff = uniform(0.05, 0.95);
   s.gas.solid_fraction_conversion =
-      coin() ? grt::SolidFractionConversion::area : grt::SolidFractionConversion::monolayer;
+      coin() ? grt::SolidFractionConversion::area : grt::SolidFractionConversion::monolayer_of_spheres;
   s.gas.grid_spacing_d = uniform(1.0, 5.0);
   s.gravity.x_m_s2 = uniform(-5.0, 5.0);
   s.gravity.y_m_s2 = -uniform(1.0, 20.0);
