@@ -1,7 +1,7 @@
 #pragma once
 // The time step: fixed, or adaptive — bounded by the largest grain displacement per step (a
 // fraction of the smallest diameter), by [dt_min, dt_max], by a growth of at most 25 % per
-// step (so a sudden acceleration is caught before it overshoots), and halved after a step
+// step (so a sudden acceleration is caught before it overshoots), and no growth after a step
 // whose contact solve did not converge.
 
 #include "solver/scene.hpp"
