@@ -6,7 +6,12 @@ find_package(tomlplusplus REQUIRED)
 
 add_library(grt_solver STATIC
   build_info.cpp
+  checkpoint.cpp
+  file_io.cpp
+  hdf5_io.cpp
+  output_file.cpp
   runtime.cpp
+  xdmf.cpp
   "${GRT_BUILD_INFO_CPP}")
 add_library(grt::solver ALIAS grt_solver)
 add_dependencies(grt_solver grt_git_revision)
