@@ -138,8 +138,8 @@ grt::StepStats sample_stats(int step, std::size_t phases) {
   return s;
 }
 
-/// Writes `frames` frames, each preceded by two steps' statistics; the last frame's steps
-/// also have their statistics queued, but those are only flushed if the file is closed.
+/// Writes `frames` frames, each preceded by the statistics of two steps (steps 2f and 2f + 1),
+/// which reach the file with that frame.
 void write_sample(grt::OutputFile& out, const SampleRun& run, int frames) {
   for (int f = 0; f < frames; ++f) {
     out.append_step_stats(sample_stats(2 * f, run.phases.size()));
@@ -176,18 +176,21 @@ std::string output_check(const std::string& mode, const std::string& path) {
   return std::string(GRT_TEST_PYTHON) + " " + GRT_TEST_SOURCE_DIR + "/output_check.py " + mode + " '" + path + "' 2>&1";
 }
 
-TEST(OutputFile, WritesFramesWithTheDocumentedLayoutAndReadsThemBack) {
+/// Writes a closed output file of `frames` frames (write_sample) and returns its path.
+std::string write_sample_file(const TemporaryDirectory& dir, const SampleRun& run, int frames) {
+  const std::string path = dir.file("run.h5");
+  grt::OutputFile out(path, run.setup());
+  write_sample(out, run, frames);
+  EXPECT_EQ(out.frame_count(), std::size_t(frames));
+  out.close();
+  return path;
+}
+
+TEST(OutputFile, WritesFramesWithTheDocumentedShapesAndValues) {
   TemporaryDirectory dir;
   const SampleRun run;
-  const std::string path = dir.file("run.h5");
-  {
-    grt::OutputFile out(path, run.setup());
-    write_sample(out, run, 3);
-    EXPECT_EQ(out.frame_count(), 3u);
-    out.close();
-  }
+  const grt::h5::File file(write_sample_file(dir, run, 3), grt::h5::File::Mode::read_only);
   const std::size_t nx = 5, ny = 4, n = 7;
-  const grt::h5::File file(path, grt::h5::File::Mode::read_only);
   using Shape = grt::h5::Shape;
   EXPECT_EQ(file.shape("/time"), (Shape{3}));
   EXPECT_EQ(file.shape("/step"), (Shape{3}));
@@ -197,9 +200,6 @@ TEST(OutputFile, WritesFramesWithTheDocumentedLayoutAndReadsThemBack) {
   EXPECT_EQ(file.shape("/particles/position"), (Shape{3, n, 2}));
   EXPECT_EQ(file.shape("/particles/velocity"), (Shape{3, n, 2}));
   EXPECT_EQ(file.shape("/particles/diameter"), (Shape{n}));
-  EXPECT_EQ(file.shape("/stats/step"), (Shape{6}));
-  EXPECT_EQ(file.shape("/stats/phase_wall_time_s"), (Shape{6, 3}));
-
   for (int f = 0; f < 3; ++f) {
     const SampleFrame expected(run, f);
     EXPECT_TRUE(same_bits(frame_row<Real>(file, "/fields/solid_fraction", f, nx * ny), expected.solid_fraction));
@@ -211,7 +211,14 @@ TEST(OutputFile, WritesFramesWithTheDocumentedLayoutAndReadsThemBack) {
     EXPECT_EQ(file.read<std::int64_t>("/step")[f], expected.step);
   }
   EXPECT_TRUE(same_bits(file.read<Real>("/particles/diameter"), run.diameter_m));
+  EXPECT_EQ(file.string_attribute("/fields/pressure", "units"), "Pa");
+  EXPECT_EQ(file.string_attribute("/particles/velocity", "units"), "m/s");
+}
 
+TEST(OutputFile, WritesTheRunAndGridAttributes) {
+  TemporaryDirectory dir;
+  const SampleRun run;
+  const grt::h5::File file(write_sample_file(dir, run, 1), grt::h5::File::Mode::read_only);
   const auto setup = run.setup();
   EXPECT_EQ(file.attribute<std::int32_t>("/", "format_version"), grt::output_format_version);
   EXPECT_EQ(file.string_attribute("/", "program_version"), setup.run.program_version);
@@ -229,19 +236,30 @@ TEST(OutputFile, WritesFramesWithTheDocumentedLayoutAndReadsThemBack) {
   EXPECT_EQ(file.attribute<double>("/grid", "dx_m"), run.grid.dx_m);
   EXPECT_EQ(file.attribute<double>("/grid", "dy_m"), run.grid.dy_m);
   EXPECT_EQ(file.attribute_values<double>("/grid", "origin_m"), (std::vector<double>{0.25e-3, -0.5e-3}));
-  EXPECT_EQ(file.string_attribute("/fields/pressure", "units"), "Pa");
-  EXPECT_EQ(file.string_attribute("/particles/velocity", "units"), "m/s");
+}
 
+TEST(OutputFile, WritesOneStatsRowPerStep) {
+  TemporaryDirectory dir;
+  const SampleRun run;
+  const grt::h5::File file(write_sample_file(dir, run, 3), grt::h5::File::Mode::read_only);
+  EXPECT_EQ(file.shape("/stats/step"), (grt::h5::Shape{6}));
+  EXPECT_EQ(file.shape("/stats/phase_wall_time_s"), (grt::h5::Shape{6, 3}));
   const auto stats_steps = file.read<std::int64_t>("/stats/step");
+  const auto time = file.read<double>("/stats/time_s");
   const auto dt = file.read<double>("/stats/dt_s");
   const auto contact_iterations = file.read<std::int32_t>("/stats/contact_iterations");
+  const auto contact_residual = file.read<double>("/stats/contact_residual");
+  const auto pressure_iterations = file.read<std::int32_t>("/stats/pressure_iterations");
   const auto pressure_residual = file.read<double>("/stats/pressure_residual");
   const auto phase_times = file.read<double>("/stats/phase_wall_time_s");
   for (int s = 0; s < 6; ++s) {
     const auto expected = sample_stats(s, 3);
     EXPECT_EQ(stats_steps[s], expected.step);
+    EXPECT_EQ(time[s], expected.time_s);
     EXPECT_EQ(dt[s], expected.dt_s);
     EXPECT_EQ(contact_iterations[s], expected.contact_iterations);
+    EXPECT_EQ(contact_residual[s], expected.contact_residual);
+    EXPECT_EQ(pressure_iterations[s], expected.pressure_iterations);
     EXPECT_EQ(pressure_residual[s], expected.pressure_residual);
     for (int p = 0; p < 3; ++p) EXPECT_EQ(phase_times[3 * s + p], expected.phase_wall_time_s[p]);
   }
@@ -250,12 +268,7 @@ TEST(OutputFile, WritesFramesWithTheDocumentedLayoutAndReadsThemBack) {
 TEST(OutputReader, ReadsGridTimesAndSolidFractionFrames) {
   TemporaryDirectory dir;
   const SampleRun run;
-  const std::string path = dir.file("run.h5");
-  {
-    grt::OutputFile out(path, run.setup());
-    write_sample(out, run, 2);
-  }
-  const grt::OutputReader reader(path);
+  const grt::OutputReader reader(write_sample_file(dir, run, 2));
   EXPECT_EQ(reader.format_version(), grt::output_format_version);
   EXPECT_EQ(reader.grid().nx, 5);
   EXPECT_EQ(reader.grid().ny, 4);
@@ -280,11 +293,7 @@ TEST(OutputReader, ReadsGridTimesAndSolidFractionFrames) {
 TEST(OutputFile, RefusesToOverwriteAnExistingFileUnlessForced) {
   TemporaryDirectory dir;
   const SampleRun run;
-  const std::string path = dir.file("run.h5");
-  {
-    grt::OutputFile out(path, run.setup());
-    write_sample(out, run, 2);
-  }
+  const std::string path = write_sample_file(dir, run, 2);
   const std::string before = file_bytes(path), sidecar_before = file_bytes(grt::xdmf_path_for(path));
   try {
     grt::OutputFile again(path, run.setup());
