@@ -8,6 +8,7 @@
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <Kokkos_Core.hpp>
 
 #include <array>
 #include <cmath>
@@ -20,6 +21,7 @@
 #include <random>
 #include <sstream>
 
+#include "solver/build_info.hpp"
 #include "solver/checkpoint.hpp"
 #include "solver/hdf5_io.hpp"
 #include "solver/output_file.hpp"
@@ -236,6 +238,18 @@ TEST(OutputFile, WritesTheRunAndGridAttributes) {
   EXPECT_EQ(file.attribute<double>("/grid", "dx_m"), run.grid.dx_m);
   EXPECT_EQ(file.attribute<double>("/grid", "dy_m"), run.grid.dy_m);
   EXPECT_EQ(file.attribute_values<double>("/grid", "origin_m"), (std::vector<double>{0.25e-3, -0.5e-3}));
+}
+
+TEST(OutputFile, RunMetadataComesFromTheBuildReport) {
+  const auto info = grt::build::collect_info();
+  const auto run = grt::RunMetadata::for_build(info, 42, "[grains]\n");
+  EXPECT_EQ(run.program_version, grt::build::version);
+  EXPECT_EQ(run.git_revision, grt::build::git_revision);
+  EXPECT_EQ(run.backend, Kokkos::DefaultExecutionSpace::name());
+  EXPECT_EQ(run.threads, Kokkos::DefaultExecutionSpace().concurrency());
+  EXPECT_EQ(run.precision, grt::precision_name);
+  EXPECT_EQ(run.seed, 42u);
+  EXPECT_EQ(run.scene_toml, "[grains]\n");
 }
 
 TEST(OutputFile, WritesOneStatsRowPerStep) {
