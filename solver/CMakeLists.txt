@@ -21,27 +21,33 @@ add_custom_command(
 add_library(grt_solver STATIC
   analysis_field.cpp
   build_info.cpp
+  "${GRT_BUILD_INFO_CPP}"
+  "${GRT_BUILD_INFO_CPP}")
+  "${GRT_DEFAULT_SCENE_CPP}")
+  checkpoint.cpp
   contact_stage.cpp
+  file_io.cpp
   frame_analysis.cpp
   gas_stage.cpp
   grain_placement.cpp
+  hdf5_io.cpp
   initial_packing.cpp
   interface.cpp
   interrupt.cpp
+  output_file.cpp
   phase_timer.cpp
   pressure_multigrid.cpp
   pressure_solver.cpp
   pressure_step.cpp
   pressure_system.cpp
   progress.cpp
-  simulation.cpp
-  time_step_control.cpp
   runtime.cpp
   scene.cpp
   scene_parse.cpp
+  simulation.cpp
   spectrum.cpp
-  "${GRT_BUILD_INFO_CPP}"
-  "${GRT_DEFAULT_SCENE_CPP}")
+  time_step_control.cpp
+  xdmf.cpp
 add_library(grt::solver ALIAS grt_solver)
 add_dependencies(grt_solver grt_git_revision)
 target_link_libraries(grt_solver

@@ -28,3 +28,9 @@ target_compile_definitions(test_scene PRIVATE GRT_SOURCE_DIR="${PROJECT_SOURCE_D
 grt_add_test(test_smoothing test_smoothing.cpp)
 grt_add_test(test_contacts test_contact_detection.cpp test_contact_colouring.cpp test_contact_projection.cpp)
 grt_add_test(test_pressure test_stencil.cpp)
+
+# Output files are also checked by an independent reader (h5py); those checks skip without it.
+set(GRT_TEST_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python 3 with numpy and h5py for the output tests")
+grt_add_test(test_output test_output.cpp)
+target_compile_definitions(test_output PRIVATE GRT_TEST_PYTHON="${GRT_TEST_PYTHON}"
+                                               GRT_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
