@@ -21,9 +21,6 @@ add_custom_command(
 add_library(grt_solver STATIC
   analysis_field.cpp
   build_info.cpp
-  "${GRT_BUILD_INFO_CPP}"
-  "${GRT_BUILD_INFO_CPP}")
-  "${GRT_DEFAULT_SCENE_CPP}")
   checkpoint.cpp
   contact_stage.cpp
   file_io.cpp
@@ -48,6 +45,8 @@ add_library(grt_solver STATIC
   spectrum.cpp
   time_step_control.cpp
   xdmf.cpp
+  "${GRT_BUILD_INFO_CPP}"
+  "${GRT_DEFAULT_SCENE_CPP}")
 add_library(grt::solver ALIAS grt_solver)
 add_dependencies(grt_solver grt_git_revision)
 target_link_libraries(grt_solver
