@@ -58,9 +58,10 @@ template <class ExecSpace>
 double kinetic_energy_J(const Grains<typename ExecSpace::memory_space>& grains) {
   const auto v = grains.velocity_mps;
   const auto inv_mass = grains.inv_mass_per_kg;
-  return deterministic_sum<ExecSpace>("grt::kinetic_energy", grains.size(), KOKKOS_LAMBDA(const std::size_t i) {
-    return 0.5 * (double(v(i, 0)) * v(i, 0) + double(v(i, 1)) * v(i, 1)) / double(inv_mass(i));
-  });
+  return deterministic_sum<ExecSpace>(
+      "grt::kinetic_energy", grains.size(), KOKKOS_LAMBDA(const std::size_t i) {
+        return 0.5 * (double(v(i, 0)) * v(i, 0) + double(v(i, 1)) * v(i, 1)) / double(inv_mass(i));
+      });
 }
 
 /// Number of non-finite entries of a rank-2 node field.

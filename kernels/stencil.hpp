@@ -91,7 +91,7 @@ struct Neighbourhood {
 
 template <class Op>
 KOKKOS_INLINE_FUNCTION Neighbourhood neighbourhood(const Op& op, int j, int i) {
-  return {op.face_x(j, i),     op.face_x(j, i + 1),          op.face_y(j, i),          op.face_y(j + 1, i),
+  return {op.face_x(j, i),   op.face_x(j, i + 1),       op.face_y(j, i),   op.face_y(j + 1, i),
           i > 0 ? i - 1 : i, i + 1 < op.nx ? i + 1 : i, j > 0 ? j - 1 : j, j + 1 < op.ny ? j + 1 : j};
 }
 
@@ -100,8 +100,8 @@ template <class Op, class X>
 KOKKOS_INLINE_FUNCTION double apply_at(const Op& op, const X& x, int j, int i) {
   const Neighbourhood c = neighbourhood(op, j, i);
   const double xc = x(j, i);
-  return op.storage(j, i) * xc + c.west * (xc - x(j, c.iw)) + c.east * (xc - x(j, c.ie)) +
-         c.south * (xc - x(c.js, i)) + c.north * (xc - x(c.jn, i));
+  return op.storage(j, i) * xc + c.west * (xc - x(j, c.iw)) + c.east * (xc - x(j, c.ie)) + c.south * (xc - x(c.js, i)) +
+         c.north * (xc - x(c.jn, i));
 }
 
 /// The point Gauss–Seidel (Jacobi) value of node n: solves row n for x_n, neighbours fixed.
@@ -149,12 +149,11 @@ enum class Colour : int { red = 0, black = 1 };
 /// only nodes of different colours, so the nodes of a colour are independent: the result does
 /// not depend on the order (or the threads) in which they are visited.
 template <class ExecSpace, class Mem>
-void gauss_seidel_colour(const StencilOperator<Mem>& op, const NodeFieldDouble<Mem>& b,
-                         const NodeFieldDouble<Mem>& x, Colour colour) {
+void gauss_seidel_colour(const StencilOperator<Mem>& op, const NodeFieldDouble<Mem>& b, const NodeFieldDouble<Mem>& x,
+                         Colour colour) {
   const int nx = op.nx, parity = int(colour);
   Kokkos::parallel_for(
-      "grt::gauss_seidel_colour", node_policy<ExecSpace>(op.ny, (nx + 1) / 2),
-      KOKKOS_LAMBDA(const int j, const int h) {
+      "grt::gauss_seidel_colour", node_policy<ExecSpace>(op.ny, (nx + 1) / 2), KOKKOS_LAMBDA(const int j, const int h) {
         const int i = 2 * h + ((j + parity) & 1);
         if (i < nx) x(j, i) = stencil_detail::relaxed_value(op, b, x, j, i);
       });
@@ -184,8 +183,8 @@ void eliminate_fixed_nodes(const StencilOperator<Mem>& op) {
         auto moved = [&](double conductance, int jn, int in) {
           return (self || fixed(jn, in) != 0) ? conductance : 0.0;
         };
-        op.storage(j, i) += moved(c.west, j, c.iw) + moved(c.east, j, c.ie) + moved(c.south, c.js, i) +
-                            moved(c.north, c.jn, i);
+        op.storage(j, i) +=
+            moved(c.west, j, c.iw) + moved(c.east, j, c.ie) + moved(c.south, c.js, i) + moved(c.north, c.jn, i);
       });
   const int nx = op.nx, ny = op.ny;
   Kokkos::parallel_for(
@@ -293,7 +292,8 @@ template <class ExecSpace, class Mem>
 void prolongate_bilinear(const NodeFieldDouble<Mem>& coarse, const NodeFieldDouble<Mem>& fine, bool add) {
   const auto ax = CoarseAxis::for_fine(int(fine.extent(1))), ay = CoarseAxis::for_fine(int(fine.extent(0)));
   Kokkos::parallel_for(
-      "grt::prolongate_bilinear", node_policy<ExecSpace>(ay.fine_n, ax.fine_n), KOKKOS_LAMBDA(const int j, const int i) {
+      "grt::prolongate_bilinear", node_policy<ExecSpace>(ay.fine_n, ax.fine_n),
+      KOKKOS_LAMBDA(const int j, const int i) {
         int i0, i1, j0, j1;
         double wx, wy;
         ax.parents(i, i0, i1, wx);
@@ -365,9 +365,9 @@ void coarsen_operator(const StencilOperator<Mem>& fine, const StencilOperator<Me
 template <class ExecSpace, class Mem>
 double node_dot(const NodeFieldDouble<Mem>& a, const NodeFieldDouble<Mem>& b) {
   const std::size_t nx = a.extent(1);
-  return deterministic_sum<ExecSpace>("grt::node_dot", a.extent(0) * nx, KOKKOS_LAMBDA(const std::size_t k) {
-    return a(k / nx, k % nx) * b(k / nx, k % nx);
-  });
+  return deterministic_sum<ExecSpace>(
+      "grt::node_dot", a.extent(0) * nx,
+      KOKKOS_LAMBDA(const std::size_t k) { return a(k / nx, k % nx) * b(k / nx, k % nx); });
 }
 
 /// Euclidean norm √(Σ_n a_n²), deterministic.

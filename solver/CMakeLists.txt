@@ -25,6 +25,7 @@ add_library(grt_solver STATIC
   contact_stage.cpp
   file_io.cpp
   frame_analysis.cpp
+  frame_sampler.cpp
   gas_stage.cpp
   grain_placement.cpp
   hdf5_io.cpp
@@ -38,6 +39,7 @@ add_library(grt_solver STATIC
   pressure_step.cpp
   pressure_system.cpp
   progress.cpp
+  run.cpp
   runtime.cpp
   scene.cpp
   scene_parse.cpp

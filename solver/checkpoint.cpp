@@ -9,7 +9,6 @@ namespace grt {
 namespace {
 
 constexpr const char* checkpoint_format_name = "grt-kokkos checkpoint";
-constexpr const char* grain_data_group = "/grains/data";
 
 void require_size(const std::string& name, std::size_t actual, std::size_t expected) {
   if (actual != expected)
@@ -29,18 +28,17 @@ void write_state(h5::File& file, const CheckpointState& state) {
   file.set_attribute<std::int64_t>("/", "step", state.step);
   file.set_attribute<double>("/", "time_s", state.time_s);
   file.set_attribute<double>("/", "dt_s", state.dt_s);
+  file.set_attribute<double>("/", "last_dt_s", state.last_dt_s);
   file.set_attribute("/", "scene", state.scene_toml);
 
   const hsize_t n = state.grain_count();
   write_array(file, "/grains/position_m", state.position_m, {n, 2});
   write_array(file, "/grains/velocity_mps", state.velocity_mps, {n, 2});
   write_array(file, "/grains/diameter_m", state.diameter_m, {n});
-  file.create_group(grain_data_group);
-  for (const auto& [name, values] : state.grain_data)
-    write_array(file, std::string(grain_data_group) + "/" + name, values, {n});
   write_array(file, "/contacts/keys", state.contact_keys, {state.contact_keys.size()});
   write_array(file, "/contacts/impulses", state.contact_impulses, {state.contact_impulses.size()});
   write_array(file, "/gas/pressure_pa", state.pressure_pa, {hsize_t(state.grid_ny), hsize_t(state.grid_nx)});
+  write_array(file, "/gas/solid_fraction", state.solid_fraction, {hsize_t(state.grid_ny), hsize_t(state.grid_nx)});
   write_array(file, "/rng/state", state.rng_state, {state.rng_state.size()});
 }
 
@@ -66,6 +64,7 @@ CheckpointState read_state(const h5::File& file) {
   state.step = file.attribute<std::int64_t>("/", "step");
   state.time_s = file.attribute<double>("/", "time_s");
   state.dt_s = file.attribute<double>("/", "dt_s");
+  state.last_dt_s = file.attribute<double>("/", "last_dt_s");
   state.scene_toml = file.string_attribute("/", "scene");
 
   state.diameter_m = file.read<Real>("/grains/diameter_m");
@@ -74,15 +73,15 @@ CheckpointState read_state(const h5::File& file) {
   require_shape(file, "/grains/velocity_mps", {n, 2});
   state.position_m = file.read<Real>("/grains/position_m");
   state.velocity_mps = file.read<Real>("/grains/velocity_mps");
-  for (const auto& name : file.member_names(grain_data_group))
-    state.grain_data[name] = file.read<Real>(std::string(grain_data_group) + "/" + name);
   state.contact_keys = file.read<std::int64_t>("/contacts/keys");
-  state.contact_impulses = file.read<Real>("/contacts/impulses");
+  state.contact_impulses = file.read<double>("/contacts/impulses");
   const h5::Shape pressure_shape = file.shape("/gas/pressure_pa");
   if (pressure_shape.size() != 2) file.fail("/gas/pressure_pa", "expected a 2-D dataset");
   state.grid_ny = int(pressure_shape[0]);
   state.grid_nx = int(pressure_shape[1]);
   state.pressure_pa = file.read<double>("/gas/pressure_pa");
+  require_shape(file, "/gas/solid_fraction", pressure_shape);
+  state.solid_fraction = file.read<Real>("/gas/solid_fraction");
   state.rng_state = file.read<std::uint64_t>("/rng/state");
   return state;
 }
@@ -93,14 +92,10 @@ void CheckpointState::validate() const {
   const std::size_t n = grain_count();
   require_size("position_m", position_m.size(), 2 * n);
   require_size("velocity_mps", velocity_mps.size(), 2 * n);
-  for (const auto& [name, values] : grain_data) {
-    if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..")
-      throw std::invalid_argument("checkpoint grain_data name '" + name + "' is not a plain name");
-    require_size("grain_data " + name, values.size(), n);
-  }
   require_size("contact_impulses", contact_impulses.size(), contact_keys.size());
   if (grid_nx < 0 || grid_ny < 0) throw std::invalid_argument("checkpoint grid size is negative");
   require_size("pressure_pa", pressure_pa.size(), std::size_t(grid_nx) * std::size_t(grid_ny));
+  require_size("solid_fraction", solid_fraction.size(), std::size_t(grid_nx) * std::size_t(grid_ny));
 }
 
 void write_checkpoint(const std::string& path, const CheckpointState& state) {

@@ -5,7 +5,6 @@
 // Values are stored in their own type and read back bitwise identical.
 
 #include <cstdint>
-#include <map>
 #include <string>
 #include <vector>
 
@@ -19,24 +18,25 @@ inline constexpr int checkpoint_format_version = 1;
 struct CheckpointState {
   std::int64_t step = 0;  ///< steps completed
   double time_s = 0.0;
-  double dt_s = 0.0;  ///< the step size the run continues with
+  double dt_s = 0.0;       ///< the step size the run continues with
+  double last_dt_s = 0.0;  ///< the step that made the grains' last move (the next gas step spans it)
 
   std::vector<Real> position_m;    ///< N·2, (x, y) per grain
   std::vector<Real> velocity_mps;  ///< N·2
   std::vector<Real> diameter_m;    ///< N
-  /// Further per-grain arrays (N values each) by name, e.g. what a solver keeps between steps.
-  std::map<std::string, std::vector<Real>> grain_data;
 
   /// Warm start of the contact solver: one key (the grain pair, as the contact solver encodes
   /// it) per impulse.
   std::vector<std::int64_t> contact_keys;
-  std::vector<Real> contact_impulses;
+  std::vector<double> contact_impulses;  ///< N·s, double as the contact solver holds them
 
   int grid_nx = 0;
   int grid_ny = 0;
   /// grid_ny·grid_nx, row-major: the pressure unknown exactly as the pressure solver holds it
   /// (store the overpressure if that is what it iterates on; converting would change bits).
   std::vector<double> pressure_pa;
+  /// grid_ny·grid_nx: the solid fraction of the last step, the "before" of the next gas step.
+  std::vector<Real> solid_fraction;
 
   std::vector<std::uint64_t> rng_state;  ///< the generator's full state words
   std::string scene_toml;                ///< the resolved scene of the run

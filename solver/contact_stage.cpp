@@ -28,8 +28,8 @@ ProjectionReport ContactStage<ExecSpace>::project(const Grains<Mem>& grains,
                                                   const typename Grains<Mem>::Vector& free_velocity_mps, double dt_s) {
   ProjectionSettings projection = settings_.projection;
   projection.dt_s = dt_s;
-  return project_contacts<ExecSpace>(current_, grains.inv_mass_per_kg, free_velocity_mps, impulse_,
-                                     grains.velocity_mps, projection, workspace_);
+  return project_contacts<ExecSpace>(current_, grains.inv_mass_per_kg, free_velocity_mps, impulse_, grains.velocity_mps,
+                                     projection, workspace_);
 }
 
 template <class ExecSpace>
@@ -50,9 +50,9 @@ double ContactStage<ExecSpace>::wall_impulse_Ns(Wall wall) const {
   const auto second = current_.second;
   const auto impulse = impulse_;
   const int code = wall_code(int(wall));
-  return deterministic_sum<ExecSpace>("grt::wall_impulse", current_.count, KOKKOS_LAMBDA(const std::size_t c) {
-    return second(c) == code ? impulse(c) : 0.0;
-  });
+  return deterministic_sum<ExecSpace>(
+      "grt::wall_impulse", current_.count,
+      KOKKOS_LAMBDA(const std::size_t c) { return second(c) == code ? impulse(c) : 0.0; });
 }
 
 template <class ExecSpace>

@@ -14,7 +14,7 @@
 namespace grt {
 
 struct PackingResult {
-  PlacedGrains grains;        ///< positions after settling (velocities are zero)
+  PlacedGrains grains;  ///< positions after settling (velocities are zero)
   double settle_time_s = 0.0;
   long steps = 0;
   double final_energy_mgd = 0.0;  ///< mean kinetic energy per grain in units of m̄ g d̄

@@ -17,8 +17,7 @@ struct CoarsestLevelSolver::Factorisation {
 CoarsestLevelSolver::CoarsestLevelSolver() = default;
 CoarsestLevelSolver::~CoarsestLevelSolver() = default;
 
-bool CoarsestLevelSolver::factorise(int nx, int ny, const double* storage, const double* face_x,
-                                    const double* face_y) {
+bool CoarsestLevelSolver::factorise(int nx, int ny, const double* storage, const double* face_x, const double* face_y) {
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(std::size_t(5) * nx * ny);
   auto node = [nx](int j, int i) { return j * nx + i; };

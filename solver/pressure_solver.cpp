@@ -9,28 +9,39 @@ namespace grt {
 
 const char* to_string(SolverKind kind) {
   switch (kind) {
-    case SolverKind::jacobi: return "jacobi";
-    case SolverKind::gauss_seidel: return "gauss-seidel";
-    case SolverKind::multigrid: return "multigrid";
-    case SolverKind::multigrid_cg: return "multigrid-cg";
+    case SolverKind::jacobi:
+      return "jacobi";
+    case SolverKind::gauss_seidel:
+      return "gauss-seidel";
+    case SolverKind::multigrid:
+      return "multigrid";
+    case SolverKind::multigrid_cg:
+      return "multigrid-cg";
   }
   return "unknown";
 }
 
 const char* to_string(SolveStatus status) {
   switch (status) {
-    case SolveStatus::converged: return "converged";
-    case SolveStatus::iteration_limit: return "iteration limit";
-    case SolveStatus::stalled: return "stalled";
-    case SolveStatus::diverged: return "diverged";
-    case SolveStatus::breakdown: return "breakdown";
-    case SolveStatus::invalid_input: return "invalid input";
+    case SolveStatus::converged:
+      return "converged";
+    case SolveStatus::iteration_limit:
+      return "iteration limit";
+    case SolveStatus::stalled:
+      return "stalled";
+    case SolveStatus::diverged:
+      return "diverged";
+    case SolveStatus::breakdown:
+      return "breakdown";
+    case SolveStatus::invalid_input:
+      return "invalid input";
   }
   return "unknown";
 }
 
 std::optional<SolverKind> solver_kind_from_string(const std::string& name) {
-  for (const auto kind : {SolverKind::jacobi, SolverKind::gauss_seidel, SolverKind::multigrid, SolverKind::multigrid_cg})
+  for (const auto kind :
+       {SolverKind::jacobi, SolverKind::gauss_seidel, SolverKind::multigrid, SolverKind::multigrid_cg})
     if (name == to_string(kind)) return kind;
   return std::nullopt;
 }
@@ -155,9 +166,12 @@ SolveReport PressureLinearSolver<ExecSpace>::solve(const StencilOperator<Mem>& o
   if (!std::isfinite(initial)) return monitor.finish(SolveStatus::diverged, initial);
   switch (settings_.kind) {
     case SolverKind::jacobi:
-    case SolverKind::gauss_seidel: return solve_relaxation(op, b, x, monitor);
-    case SolverKind::multigrid: return solve_multigrid(op, b, x, monitor);
-    case SolverKind::multigrid_cg: return solve_cg(op, b, x, monitor);
+    case SolverKind::gauss_seidel:
+      return solve_relaxation(op, b, x, monitor);
+    case SolverKind::multigrid:
+      return solve_multigrid(op, b, x, monitor);
+    case SolverKind::multigrid_cg:
+      return solve_cg(op, b, x, monitor);
   }
   return monitor.finish(SolveStatus::invalid_input, initial, "unknown solver kind");
 }

@@ -88,8 +88,12 @@ void assemble_rows(const NodeGrid& grid, const GasStepFields<Mem>& fields, const
   const bool with_fixed = open.any();
   const OpenWalls walls = open;
   // Gas flux density carried by the grains, φ⁻ P⁻ u (Pa·m/s), at a node.
-  auto carried_x = KOKKOS_LAMBDA(int j, int i) { return (1.0 - rho_old(j, i)) * (p0 + p(j, i)) * ux(j, i); };
-  auto carried_y = KOKKOS_LAMBDA(int j, int i) { return (1.0 - rho_old(j, i)) * (p0 + p(j, i)) * uy(j, i); };
+  auto carried_x = KOKKOS_LAMBDA(int j, int i) {
+    return (1.0 - rho_old(j, i)) * (p0 + p(j, i)) * ux(j, i);
+  };
+  auto carried_y = KOKKOS_LAMBDA(int j, int i) {
+    return (1.0 - rho_old(j, i)) * (p0 + p(j, i)) * uy(j, i);
+  };
   Kokkos::parallel_for(
       "grt::assemble_pressure::rows", node_policy<ExecSpace>(ny, nx), KOKKOS_LAMBDA(const int j, const int i) {
         const double area_over_dt = grid.control_area_m2(i, j) / dt_s;
@@ -185,13 +189,12 @@ double gas_content(const NodeGrid& grid, const NodeField<typename ExecSpace::mem
       });
 }
 
-#define GRT_INSTANTIATE(Space)                                                                                \
-  template void assemble_pressure_system<Space>(const NodeGrid&, const GasStepFields<Space::memory_space>&,   \
-                                                const GasParameters&, double, const OpenWalls&,               \
-                                                PressureSystem<Space::memory_space>&);                        \
-  template std::string check_gas_step<Space>(const GasStepFields<Space::memory_space>&, const GasParameters&, \
-                                             double);                                                         \
-  template double gas_content<Space>(const NodeGrid&, const NodeField<Space::memory_space>&,                  \
+#define GRT_INSTANTIATE(Space)                                                                                         \
+  template void assemble_pressure_system<Space>(const NodeGrid&, const GasStepFields<Space::memory_space>&,            \
+                                                const GasParameters&, double, const OpenWalls&,                        \
+                                                PressureSystem<Space::memory_space>&);                                 \
+  template std::string check_gas_step<Space>(const GasStepFields<Space::memory_space>&, const GasParameters&, double); \
+  template double gas_content<Space>(const NodeGrid&, const NodeField<Space::memory_space>&,                           \
                                      const NodeFieldDouble<Space::memory_space>&, double);
 GRT_FOR_EACH_EXECUTION_SPACE(GRT_INSTANTIATE)
 #undef GRT_INSTANTIATE

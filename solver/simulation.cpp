@@ -6,12 +6,13 @@
 
 #include "kernels/time_integration.hpp"
 #include "solver/execution_spaces.hpp"
+#include "solver/host_copy.hpp"
 
 namespace grt {
 namespace {
 
 // In step order; all are listed from the start, so a phase a scene skips reports 0 s.
-const std::vector<std::string> phase_names = {"bins+contacts", "smoothing",   "pressure", "gas force",
+const std::vector<std::string> phase_names = {"bins+contacts",  "smoothing",   "pressure", "gas force",
                                               "contact sweeps", "integration", "checks"};
 
 std::string describe_failure(long step, double time_s, const std::string& quantity, const std::string& detail) {
@@ -48,17 +49,21 @@ ContactStageSettings contact_settings(const Scene& scene, const std::vector<T>& 
 
 SolverKind solver_kind(PressureMethod method) {
   switch (method) {
-    case PressureMethod::jacobi: return SolverKind::jacobi;
-    case PressureMethod::gauss_seidel: return SolverKind::gauss_seidel;
-    case PressureMethod::mgcg: return SolverKind::multigrid_cg;
-    case PressureMethod::multigrid: break;
+    case PressureMethod::jacobi:
+      return SolverKind::jacobi;
+    case PressureMethod::gauss_seidel:
+      return SolverKind::gauss_seidel;
+    case PressureMethod::mgcg:
+      return SolverKind::multigrid_cg;
+    case PressureMethod::multigrid:
+      break;
   }
   return SolverKind::multigrid;
 }
 
 GasStageSettings gas_settings(const Scene& scene, double min_diameter_m) {
   GasStageSettings s;
-  s.grid = NodeGrid::for_cell(scene.cell.width_m, scene.cell.height_m, grid_spacing_m(scene));
+  s.grid = scene_node_grid(scene);
   s.gas.viscosity_Pa_s = scene.gas.viscosity_Pa_s;
   s.gas.ambient_pressure_Pa = scene.gas.initial_pressure_Pa;
   s.gas.grain_diameter_m = scene.grains.diameter_m;
@@ -72,38 +77,9 @@ GasStageSettings gas_settings(const Scene& scene, double min_diameter_m) {
   s.solid_density_kgpm3 = scene.grains.density_kg_m3;
   // Half the least solid fraction a grain gives its own position (particle_to_grid.hpp), so
   // the floor never binds for a grain on its own nodes.
-  const double own_share = sphere_volume_m3(min_diameter_m) /
-                           (4.0 * s.grid.dx_m * s.grid.dy_m * s.mean_diameter_m);
+  const double own_share = sphere_volume_m3(min_diameter_m) / (4.0 * s.grid.dx_m * s.grid.dy_m * s.mean_diameter_m);
   s.solid_fraction_floor = 0.5 * own_share;
   return s;
-}
-
-// Host vectors are row-major whatever the View's layout (LayoutLeft on CUDA for grain vectors).
-template <class View, class T>
-void copy_to_device(const View& view, const std::vector<T>& values) {
-  auto host = Kokkos::create_mirror_view(view);
-  if constexpr (View::rank == 1) {
-    for (std::size_t i = 0; i < host.extent(0); ++i) host(i) = values[i];
-  } else {
-    const std::size_t columns = host.extent(1);
-    for (std::size_t i = 0; i < host.extent(0); ++i)
-      for (std::size_t d = 0; d < columns; ++d) host(i, d) = values[i * columns + d];
-  }
-  Kokkos::deep_copy(view, host);
-}
-
-template <class T, class View>
-std::vector<T> copy_to_host(const View& view) {
-  auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), view);
-  std::vector<T> values(host.size());
-  if constexpr (View::rank == 1) {
-    for (std::size_t i = 0; i < host.extent(0); ++i) values[i] = host(i);
-  } else {
-    const std::size_t columns = host.extent(1);
-    for (std::size_t i = 0; i < host.extent(0); ++i)
-      for (std::size_t d = 0; d < columns; ++d) values[i * columns + d] = host(i, d);
-  }
-  return values;
 }
 
 }  // namespace
@@ -113,6 +89,10 @@ SimulationError::SimulationError(long step, double time_s, std::string quantity,
       step_(step),
       time_s_(time_s),
       quantity_(std::move(quantity)) {}
+
+NodeGrid scene_node_grid(const Scene& scene) {
+  return NodeGrid::for_cell(scene.cell.width_m, scene.cell.height_m, grid_spacing_m(scene));
+}
 
 SimulationPhysics SimulationPhysics::of(const Scene& scene) {
   return {scene.gas.enabled, scene.gravity.x_m_s2, scene.gravity.y_m_s2};
@@ -133,8 +113,8 @@ Simulation<ExecSpace>::Simulation(const Scene& scene, const SimulationPhysics& p
     position[2 * i + 1] = Real(placed.y_m[i]);
     diameter[i] = Real(placed.diameter_m[i]);
   }
-  copy_to_device(grains_.position_m, position);
-  copy_to_device(grains_.diameter_m, diameter);
+  from_host_rows(grains_.position_m, position);
+  from_host_rows(grains_.diameter_m, diameter);
   set_mass_properties<ExecSpace>(grains_, scene.grains.density_kg_m3);
   Kokkos::deep_copy(grains_.velocity_mps, Real(0));
   if (physics.gas_enabled)
@@ -154,9 +134,9 @@ Simulation<ExecSpace>::Simulation(const Scene& scene, const SimulationPhysics& p
       last_dt_s_(s.last_dt_s),
       next_dt_s_(s.next_dt_s) {
   allocate_grains(s.diameter_m.size());
-  copy_to_device(grains_.position_m, s.position_m);
-  copy_to_device(grains_.velocity_mps, s.velocity_mps);
-  copy_to_device(grains_.diameter_m, s.diameter_m);
+  from_host_rows(grains_.position_m, s.position_m);
+  from_host_rows(grains_.velocity_mps, s.velocity_mps);
+  from_host_rows(grains_.diameter_m, s.diameter_m);
   set_mass_properties<ExecSpace>(grains_, scene.grains.density_kg_m3);
   contacts_.restore(s.contacts);
   if (physics.gas_enabled) {
@@ -164,8 +144,8 @@ Simulation<ExecSpace>::Simulation(const Scene& scene, const SimulationPhysics& p
     const NodeGrid& grid = gas_->grid();
     NodeFieldDouble<Mem> overpressure("restored_overpressure", grid.ny, grid.nx);
     NodeField<Mem> solid_fraction("restored_solid_fraction", grid.ny, grid.nx);
-    copy_to_device(overpressure, s.overpressure_Pa);
-    copy_to_device(solid_fraction, s.solid_fraction);
+    from_host_rows(overpressure, s.overpressure_Pa);
+    from_host_rows(solid_fraction, s.solid_fraction);
     gas_->restore(overpressure, solid_fraction);
   }
 }
@@ -200,8 +180,8 @@ StepReport Simulation<ExecSpace>::advance() {
     timer_.time("gas force", [&] { gas_->gas_acceleration(grains_, gas_acceleration_); });
   }
   timer_.time("integration", [&] {
-    free_velocity<ExecSpace>(grains_.velocity_mps, gas_acceleration_, physics_.gravity_x_mps2,
-                             physics_.gravity_y_mps2, dt, free_velocity_);
+    free_velocity<ExecSpace>(grains_.velocity_mps, gas_acceleration_, physics_.gravity_x_mps2, physics_.gravity_y_mps2,
+                             dt, free_velocity_);
   });
   timer_.time("contact sweeps", [&] { report.contacts = contacts_.project(grains_, free_velocity_, dt); });
   timer_.time("integration", [&] { advance_positions<ExecSpace>(grains_.position_m, grains_.velocity_mps, dt); });
@@ -255,13 +235,13 @@ SimulationSnapshot Simulation<ExecSpace>::snapshot() const {
   s.time_s = time_s_;
   s.last_dt_s = last_dt_s_;
   s.next_dt_s = next_dt_s_;
-  s.position_m = copy_to_host<Real>(grains_.position_m);
-  s.velocity_mps = copy_to_host<Real>(grains_.velocity_mps);
-  s.diameter_m = copy_to_host<Real>(grains_.diameter_m);
+  s.position_m = to_host_rows<Real>(grains_.position_m);
+  s.velocity_mps = to_host_rows<Real>(grains_.velocity_mps);
+  s.diameter_m = to_host_rows<Real>(grains_.diameter_m);
   s.contacts = contacts_.memory();
   if (gas_) {
-    s.overpressure_Pa = copy_to_host<double>(gas_->overpressure_Pa());
-    s.solid_fraction = copy_to_host<Real>(gas_->fields().solid_fraction);
+    s.overpressure_Pa = to_host_rows<double>(gas_->overpressure_Pa());
+    s.solid_fraction = to_host_rows<Real>(gas_->fields().solid_fraction);
   }
   return s;
 }

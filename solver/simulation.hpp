@@ -69,6 +69,9 @@ struct SimulationSnapshot {
   std::vector<Real> solid_fraction;     ///< the last step's ρ, ny×nx; empty with the gas off
 };
 
+/// The node grid of a scene's gas (also used for output when the gas is off).
+NodeGrid scene_node_grid(const Scene& scene);
+
 /// The physical settings a simulation runs with, derived from a scene. Packing uses the same
 /// scene with the gas off and gravity reversed.
 struct SimulationPhysics {

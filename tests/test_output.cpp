@@ -608,13 +608,13 @@ grt::CheckpointState sample_state(std::size_t grains, unsigned seed) {
     for (int k = 0; k < 4; ++k) s.velocity_mps[k] = special[k];
     std::memcpy(&s.velocity_mps[4], &quiet_nan_with_payload, sizeof(Real));
   }
-  s.grain_data["restitution_memory"] = uniform<Real>(grains, -1.0, 1.0, seed + 3);
-  s.grain_data["age_s"] = uniform<Real>(grains, 0.0, 1.0, seed + 4);
+  s.last_dt_s = 1.5e-5;
   s.contact_keys = {-1, 0, 42, std::numeric_limits<std::int64_t>::max(), std::numeric_limits<std::int64_t>::min()};
-  s.contact_impulses = uniform<Real>(5, 0.0, 1e-9, seed + 5);
+  s.contact_impulses = uniform<double>(5, 0.0, 1e-9, seed + 5);
   s.grid_nx = 6;
   s.grid_ny = 3;
   s.pressure_pa = uniform<double>(18, -300.0, 300.0, seed + 6);
+  s.solid_fraction = uniform<Real>(18, 0.0, 0.6, seed + 7);
   s.rng_state = {0, 1, std::numeric_limits<std::uint64_t>::max(), 0x9e3779b97f4a7c15ULL};
   s.scene_toml = "seed = " + std::to_string(seed) + "\n[gas]\nenabled = true\n";
   return s;
@@ -627,13 +627,13 @@ void expect_bitwise_equal(const grt::CheckpointState& a, const grt::CheckpointSt
   EXPECT_TRUE(same_bits(a.position_m, b.position_m));
   EXPECT_TRUE(same_bits(a.velocity_mps, b.velocity_mps));
   EXPECT_TRUE(same_bits(a.diameter_m, b.diameter_m));
-  ASSERT_EQ(a.grain_data.size(), b.grain_data.size());
-  for (const auto& [name, values] : a.grain_data) EXPECT_TRUE(same_bits(values, b.grain_data.at(name))) << name;
+  EXPECT_TRUE(same_bits(a.last_dt_s, b.last_dt_s));
   EXPECT_TRUE(same_bits(a.contact_keys, b.contact_keys));
   EXPECT_TRUE(same_bits(a.contact_impulses, b.contact_impulses));
   EXPECT_EQ(a.grid_nx, b.grid_nx);
   EXPECT_EQ(a.grid_ny, b.grid_ny);
   EXPECT_TRUE(same_bits(a.pressure_pa, b.pressure_pa));
+  EXPECT_TRUE(same_bits(a.solid_fraction, b.solid_fraction));
   EXPECT_TRUE(same_bits(a.rng_state, b.rng_state));
   EXPECT_EQ(a.scene_toml, b.scene_toml);
 }
@@ -707,7 +707,7 @@ TEST(Checkpoint, RejectsInconsistentStatesBeforeTouchingTheFile) {
   state.contact_impulses.push_back(0);
   EXPECT_THROW(grt::write_checkpoint(path, state), std::invalid_argument);
   state = sample_state(10, 3);
-  state.grain_data["a/b"] = std::vector<Real>(10);
+  state.solid_fraction.pop_back();
   EXPECT_THROW(grt::write_checkpoint(path, state), std::invalid_argument);
   state = sample_state(10, 3);
   state.grid_nx = 7;

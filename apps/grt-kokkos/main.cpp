@@ -6,14 +6,28 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
-#include "apps/grt-kokkos/smoke_run.hpp"
 #include "solver/build_info.hpp"
+#include "solver/run.hpp"
 #include "solver/runtime.hpp"
 
 namespace {
 
 std::string version_line() {
   return std::string("grt-kokkos ") + grt::build::version + " (" + grt::build::git_revision + ")";
+}
+
+void add_run_options(CLI::App& run, grt::RunOptions& o) {
+  run.add_option("scene", o.scene_path, "Scene file (TOML, docs/scenes.md); without one the built-in scene runs")
+      ->check(CLI::ExistingFile);
+  run.add_option("-o,--output", o.output_path, "Output HDF5 file (default: <scene name>.h5, default.h5 built-in)");
+  run.add_option("--set", o.overrides, "Override a scene key, e.g. --set time.end_s=0.05 (repeatable)")
+      ->type_name("KEY=VALUE");
+  run.add_option("--restart", o.restart_path, "Continue from this checkpoint (.ckpt)")->check(CLI::ExistingFile);
+  run.add_option("--packing", o.packing_path, "Start from this saved packing instead of settling one")
+      ->check(CLI::ExistingFile);
+  run.add_option("--save-packing", o.save_packing_path, "Save the settled packing to this file");
+  run.add_flag("--force", o.force, "Overwrite existing output, checkpoint and packing files");
+  run.get_option("--restart")->excludes(run.get_option("scene"))->excludes(run.get_option("--packing"));
 }
 
 }  // namespace
@@ -32,11 +46,13 @@ int main(int argc, char* argv[]) {
       "Run 'grt-kokkos <subcommand> --help' for a subcommand's options.");
 
   auto* info = app.add_subcommand("info", "Print version, git revision, Kokkos, backends, threads, precision");
-  auto* run = app.add_subcommand("run", "Run a simulation (for now: a kernel smoke run on the default space)");
+  grt::RunOptions run_options;
+  auto* run = app.add_subcommand("run", "Run a simulation: settle the packing, turn the cell over, write the output");
+  add_run_options(*run, run_options);
 
   CLI11_PARSE(app, program_argv.argc(), program_argv.argv());
 
   if (*info) std::cout << grt::build::format_info(grt::build::collect_info());
-  if (*run) return grt::app::smoke_run(std::cout);
+  if (*run) return grt::run_command(run_options);
   return 0;
 }
