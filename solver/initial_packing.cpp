@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "solver/execution_spaces.hpp"
 #include "solver/simulation.hpp"
 
 namespace grt {
@@ -43,6 +44,7 @@ PlacedGrains grains_of(const SimulationSnapshot& s) {
 
 }  // namespace
 
+template <class ExecSpace>
 PackingResult make_packing(const Scene& scene, const PackingProgress& progress) {
   std::mt19937_64 rng(scene.grains.seed);
   const PlacedGrains loose = place_grains_on_lattice(placement_request(scene), rng);
@@ -51,7 +53,7 @@ PackingResult make_packing(const Scene& scene, const PackingProgress& progress) 
   const double mean_mass_kg = scene.grains.density_kg_m3 * sphere_volume_m3(scene.grains.diameter_m);
   const double energy_unit_J = mean_mass_kg * g * scene.grains.diameter_m * double(loose.diameter_m.size());
 
-  Simulation<Kokkos::DefaultExecutionSpace> sim(scene, settling_physics(scene), loose);
+  Simulation<ExecSpace> sim(scene, settling_physics(scene), loose);
   PackingResult result;
   while (sim.time_s() < scene.packing.max_time_s) {
     sim.advance();
@@ -69,5 +71,9 @@ PackingResult make_packing(const Scene& scene, const PackingProgress& progress) 
   result.grains = grains_of(sim.snapshot());
   return result;
 }
+
+#define GRT_INSTANTIATE(Space) template PackingResult make_packing<Space>(const Scene&, const PackingProgress&);
+GRT_FOR_EACH_EXECUTION_SPACE(GRT_INSTANTIATE)
+#undef GRT_INSTANTIATE
 
 }  // namespace grt

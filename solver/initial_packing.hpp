@@ -25,6 +25,7 @@ struct PackingResult {
 using PackingProgress = std::function<void(double time_s, double energy_mgd)>;
 
 /// Places and settles the grains of `scene` (seeded by grains.seed: reproducible).
+template <class ExecSpace>
 PackingResult make_packing(const Scene& scene, const PackingProgress& progress = {});
 
 }  // namespace grt

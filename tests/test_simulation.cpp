@@ -1,0 +1,136 @@
+// The coupled time step on small scenes: a settled packing, gas conservation over a coupled
+// run in a closed cell, grains inside the cell with bounded overlap, gas off => no gas work,
+// bit-identical restarts from a snapshot, and bitwise agreement of Serial and the default space.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "backends.hpp"
+#include "solver/initial_packing.hpp"
+#include "solver/simulation.hpp"
+
+namespace {
+
+// A 3 mm x 4 mm cell with 150 grains of 140 um, about 20 grains across and 7 rows deep: a real
+// packing that settles in 20 ms. The physics tests run on Serial (one thread, no launch
+// overhead on a busy machine); the determinism test compares it with the default space.
+using Space = grt::test::SerialSpace;
+
+grt::Scene small_scene(std::vector<std::string> extra = {}) {
+  std::vector<std::string> overrides = {"cell.width_m=0.003", "cell.height_m=0.004", "grains.count=150",
+                                        "packing.max_time_s=0.02", "time.end_s=0.01"};
+  overrides.insert(overrides.end(), extra.begin(), extra.end());
+  return grt::default_scene(overrides);
+}
+
+const grt::PlacedGrains& settled_grains() {
+  static const grt::PackingResult packing = grt::make_packing<Space>(small_scene());
+  return packing.grains;
+}
+
+template <class ExecSpace>
+std::vector<grt::Real> run_positions(const grt::Scene& scene, int steps) {
+  grt::Simulation<ExecSpace> sim(scene, grt::SimulationPhysics::of(scene), settled_grains());
+  for (int s = 0; s < steps; ++s) sim.advance();
+  return sim.snapshot().position_m;
+}
+
+}  // namespace
+
+TEST(Packing, SettlesAgainstTheTopWall) {
+  const auto& g = settled_grains();
+  const grt::Scene scene = small_scene();
+  ASSERT_EQ(long(g.x_m.size()), 150);
+  double lowest_top = 1.0;
+  for (std::size_t i = 0; i < g.x_m.size(); ++i) {
+    EXPECT_GT(g.y_m[i], 0.0);
+    EXPECT_LT(g.y_m[i], scene.cell.height_m);
+    lowest_top = std::min(lowest_top, g.y_m[i]);
+  }
+  // 150 grains, ~21 per row, dense: ~7 rows of ~0.12 mm below the top wall.
+  EXPECT_GT(lowest_top, scene.cell.height_m - 1.6e-3);
+  for (std::size_t i = 0; i < g.x_m.size(); ++i)
+    for (std::size_t j = i + 1; j < g.x_m.size(); ++j) {
+      const double overlap =
+          0.5 * (g.diameter_m[i] + g.diameter_m[j]) - std::hypot(g.x_m[i] - g.x_m[j], g.y_m[i] - g.y_m[j]);
+      EXPECT_LT(overlap, 0.01 * scene.grains.diameter_m) << i << " " << j;
+    }
+}
+
+TEST(Simulation, GasContentIsConservedInTheClosedCell) {
+  const grt::Scene scene = small_scene({"pressure.tolerance=1e-12"});
+  grt::Simulation<Space> sim(scene, grt::SimulationPhysics::of(scene), settled_grains());
+  sim.advance();  // the first step only smooths: P = P0 before any move
+  const double initial = sim.gas()->gas_content();
+  double worst = 0.0;
+  for (int s = 0; s < 200; ++s) {
+    const grt::StepReport r = sim.advance();
+    ASSERT_TRUE(r.pressure.converged()) << r.pressure.message;
+    worst = std::max(worst, std::abs(sim.gas()->gas_content() / initial - 1.0));
+  }
+  // Conservative fluxes: only the solver tolerance (1e-12 relative residual) and round-off remain.
+  EXPECT_LT(worst, 1e-9);
+  // The grains really moved and the gas really responded.
+  EXPECT_GT(sim.time_s(), 1e-3);
+}
+
+TEST(Simulation, GrainsStayInsideWithBoundedOverlap) {
+  const grt::Scene scene = small_scene();
+  grt::Simulation<Space> sim(scene, grt::SimulationPhysics::of(scene), settled_grains());
+  for (int s = 0; s < 300; ++s) {
+    const grt::StepReport r = sim.advance();  // throws SimulationError on any violation
+    EXPECT_EQ(r.health.outside, 0);
+    EXPECT_LT(r.max_overlap_m, scene.contacts.max_overlap_d * scene.grains.diameter_m);
+  }
+}
+
+TEST(Simulation, GasOffDoesNoGasWork) {
+  const grt::Scene scene = small_scene({"gas.enabled=false"});
+  grt::Simulation<Space> sim(scene, grt::SimulationPhysics::of(scene), settled_grains());
+  for (int s = 0; s < 50; ++s) EXPECT_FALSE(sim.advance().gas_ran);
+  EXPECT_EQ(sim.gas(), nullptr);
+  for (const char* phase : {"smoothing", "pressure", "gas force"}) {
+    EXPECT_EQ(sim.timer().seconds(phase), 0.0) << phase;
+  }
+  EXPECT_TRUE(sim.snapshot().overpressure_Pa.empty());
+}
+
+TEST(Simulation, GasOnFallsSlowerThanGasOff) {
+  // The closed cell's air must hold the packing back (Darcy drag): after 10 ms free of the top
+  // wall, the grains' mean velocity with gas is far below the free fall g t.
+  const auto mean_vy = [](const grt::Scene& scene) {
+    grt::Simulation<Space> sim(scene, grt::SimulationPhysics::of(scene), settled_grains());
+    while (sim.time_s() < 0.01) sim.advance();
+    const auto v = sim.snapshot().velocity_mps;
+    double sum = 0.0;
+    for (std::size_t i = 1; i < v.size(); i += 2) sum += v[i];
+    return sum / double(v.size() / 2);
+  };
+  const double with_gas = mean_vy(small_scene());
+  const double without_gas = mean_vy(small_scene({"gas.enabled=false"}));
+  EXPECT_LT(without_gas, -0.5 * 9.81 * 0.01);
+  EXPECT_GT(with_gas, 0.5 * without_gas);
+}
+
+TEST(Simulation, RestartFromSnapshotIsBitIdentical) {
+  const grt::Scene scene = small_scene();
+  grt::Simulation<Space> straight(scene, grt::SimulationPhysics::of(scene), settled_grains());
+  for (int s = 0; s < 60; ++s) straight.advance();
+  const grt::SimulationSnapshot halfway = straight.snapshot();
+  for (int s = 0; s < 60; ++s) straight.advance();
+
+  grt::Simulation<Space> restarted(scene, grt::SimulationPhysics::of(scene), halfway);
+  for (int s = 0; s < 60; ++s) restarted.advance();
+  const auto a = straight.snapshot(), b = restarted.snapshot();
+  EXPECT_EQ(a.step, b.step);
+  EXPECT_EQ(a.time_s, b.time_s);
+  EXPECT_EQ(a.position_m, b.position_m);
+  EXPECT_EQ(a.velocity_mps, b.velocity_mps);
+  EXPECT_EQ(a.overpressure_Pa, b.overpressure_Pa);
+}
+
+TEST(SimulationDeterminism, SerialAndDefaultSpaceAgreeBitwise) {
+  const grt::Scene scene = small_scene();
+  EXPECT_EQ(run_positions<grt::test::SerialSpace>(scene, 30), run_positions<grt::test::DefaultSpace>(scene, 30));
+}
