@@ -44,6 +44,7 @@ add_library(grt_solver STATIC
   scene.cpp
   scene_parse.cpp
   simulation.cpp
+  simulation_checkpoint.cpp
   spectrum.cpp
   time_step_control.cpp
   xdmf.cpp

@@ -20,6 +20,7 @@
 #include "solver/output_file.hpp"
 #include "solver/progress.hpp"
 #include "solver/simulation.hpp"
+#include "solver/simulation_checkpoint.hpp"
 
 namespace grt {
 namespace {
@@ -59,42 +60,6 @@ std::string checkpoint_path_for(const std::string& output_path) {
 
 void refuse_to_overwrite(const std::string& path, bool force) {
   if (!force && fs::exists(path)) throw FileError(path + ": exists; use --force to overwrite it (nothing was changed)");
-}
-
-CheckpointState checkpoint_of(const SimulationSnapshot& s, const NodeGrid& grid, bool gas, const Scene& scene) {
-  CheckpointState c;
-  c.step = s.step;
-  c.time_s = s.time_s;
-  c.dt_s = s.next_dt_s;
-  c.last_dt_s = s.last_dt_s;
-  c.position_m = s.position_m;
-  c.velocity_mps = s.velocity_mps;
-  c.diameter_m = s.diameter_m;
-  c.contact_keys = s.contacts.key;
-  c.contact_impulses = s.contacts.impulse_Ns;
-  c.grid_nx = gas ? grid.nx : 0;
-  c.grid_ny = gas ? grid.ny : 0;
-  c.pressure_pa = s.overpressure_Pa;
-  c.solid_fraction = s.solid_fraction;
-  c.rng_state = {scene.grains.seed};  // the only randomness is the seeded initial placement
-  c.scene_toml = to_toml(scene);
-  return c;
-}
-
-SimulationSnapshot snapshot_of(const CheckpointState& c) {
-  SimulationSnapshot s;
-  s.step = c.step;
-  s.time_s = c.time_s;
-  s.next_dt_s = c.dt_s;
-  s.last_dt_s = c.last_dt_s;
-  s.position_m = c.position_m;
-  s.velocity_mps = c.velocity_mps;
-  s.diameter_m = c.diameter_m;
-  s.contacts.key = c.contact_keys;
-  s.contacts.impulse_Ns = c.contact_impulses;
-  s.overpressure_Pa = c.pressure_pa;
-  s.solid_fraction = c.solid_fraction;
-  return s;
 }
 
 PlacedGrains grains_of(const CheckpointState& c) {
@@ -252,9 +217,8 @@ class Run {
   }
 
   void write_checkpoint_now() {
-    io_.time("checkpoint", [&] {
-      write_checkpoint(checkpoint_path_, checkpoint_of(sim_->snapshot(), sampler_.grid(), sim_->gas(), scene_));
-    });
+    io_.time("checkpoint",
+             [&] { write_checkpoint(checkpoint_path_, checkpoint_of(sim_->snapshot(), sampler_.grid(), scene_)); });
     checkpoints_.advance_past(sim_->time_s());
   }
 

@@ -5,10 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "backends.hpp"
 #include "solver/initial_packing.hpp"
 #include "solver/simulation.hpp"
+#include "solver/simulation_checkpoint.hpp"
 
 namespace {
 
@@ -113,14 +115,20 @@ TEST(Simulation, GasOnFallsSlowerThanGasOff) {
   EXPECT_GT(with_gas, 0.5 * without_gas);
 }
 
-TEST(Simulation, RestartFromSnapshotIsBitIdentical) {
+TEST(Simulation, RestartFromCheckpointFileIsBitIdentical) {
   const grt::Scene scene = small_scene();
   grt::Simulation<Space> straight(scene, grt::SimulationPhysics::of(scene), settled_grains());
   for (int s = 0; s < 60; ++s) straight.advance();
-  const grt::SimulationSnapshot halfway = straight.snapshot();
+  const std::string path = ::testing::TempDir() + "grt_restart_test.ckpt";
+  grt::write_checkpoint(path, grt::checkpoint_of(straight.snapshot(), grt::scene_node_grid(scene), scene));
   for (int s = 0; s < 60; ++s) straight.advance();
 
-  grt::Simulation<Space> restarted(scene, grt::SimulationPhysics::of(scene), halfway);
+  const grt::CheckpointState checkpoint = grt::read_checkpoint(path);
+  std::remove(path.c_str());
+  const grt::Scene restored_scene = grt::parse_scene(checkpoint.scene_toml, path);
+  ASSERT_EQ(restored_scene, scene);
+  grt::Simulation<Space> restarted(restored_scene, grt::SimulationPhysics::of(restored_scene),
+                                   grt::snapshot_of(checkpoint));
   for (int s = 0; s < 60; ++s) restarted.advance();
   const auto a = straight.snapshot(), b = restarted.snapshot();
   EXPECT_EQ(a.step, b.step);
