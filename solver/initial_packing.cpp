@@ -2,6 +2,7 @@
 
 #include <Kokkos_Core.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -55,13 +56,28 @@ PackingResult make_packing(const Scene& scene, const PackingProgress& progress) 
 
   Simulation<ExecSpace> sim(scene, settling_physics(scene), loose);
   PackingResult result;
+  const auto energy_mgd = [&] { return sim.kinetic_energy_J() / energy_unit_J; };
+  const auto run_interval = [&] {
+    for (int s = 0; s < energy_check_interval; ++s) sim.advance();
+  };
+  // Fall: until the grains have landed, i.e. their energy, having risen, drops below a tenth of
+  // its peak.
+  double peak = 0.0;
   while (sim.time_s() < scene.packing.max_time_s) {
-    sim.advance();
-    if (sim.step() % energy_check_interval != 0) continue;
-    result.final_energy_mgd = sim.kinetic_energy_J() / energy_unit_J;
+    run_interval();
+    const double e = energy_mgd();
+    if (progress) progress(sim.time_s(), e);
+    peak = std::max(peak, e);
+    if (e < 0.1 * peak) break;
+  }
+  // Quench: stop every grain, let gravity act for a few steps, and measure what it sets moving.
+  // A packing at rest gains (almost) nothing; a grain still free to fall gains ½ m (g n Δt)².
+  while (sim.time_s() < scene.packing.max_time_s) {
+    sim.stop_grains();
+    run_interval();
+    result.final_energy_mgd = energy_mgd();
     if (progress) progress(sim.time_s(), result.final_energy_mgd);
-    // The grains start at rest: wait until they have fallen before judging them settled.
-    if (sim.step() > energy_check_interval && result.final_energy_mgd < scene.packing.settled_kinetic_energy_mgd) {
+    if (result.final_energy_mgd < scene.packing.settled_kinetic_energy_mgd) {
       result.settled = true;
       break;
     }

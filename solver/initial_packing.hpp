@@ -1,8 +1,10 @@
 #pragma once
 // The initial packing (issue: "turning the cell over"): grains placed loosely on a lattice in
 // the upper part of the cell, then settled against the TOP wall under reversed gravity with
-// contact dynamics and the gas off, until their mean kinetic energy per grain falls below
-// packing.settled_kinetic_energy_mgd · m̄ g d̄. The run then flips gravity back and turns the gas
+// contact dynamics and the gas off: first they fall until they have landed, then they are
+// quenched — stopped, and left under gravity for a few steps — until what gravity sets moving in
+// those steps is below packing.settled_kinetic_energy_mgd · m̄ g d̄ per grain, i.e. the packing
+// holds its weight at rest. The run then flips gravity back and turns the gas
 // on, with the grains at rest and P = P₀: the numerical analogue of turning the cell over.
 
 #include <functional>

@@ -84,8 +84,8 @@ struct Scene {
   struct Contacts {
     ContactScheme scheme = ContactScheme::gauss_seidel;
     double relaxation = 1.0;            ///< factor on each impulse update
-    double tolerance = 1e-4;            ///< largest relative impulse change per sweep
-    std::int64_t max_iterations = 200;  ///< sweeps per step
+    double tolerance = 1e-3;            ///< largest relative impulse change per sweep
+    std::int64_t max_iterations = 50;   ///< sweeps per step
     double alert_distance_d = 0.2;      ///< contacts are pairs with gap below this
     double overlap_recovery = 0.2;      ///< fraction of an overlap removed per step
     double max_overlap_d = 0.2;         ///< an overlap above this stops the run as failed
@@ -96,8 +96,8 @@ struct Scene {
     std::int64_t max_iterations = 100;  ///< cycles or sweeps per step
   };
   struct Packing {
-    double settled_kinetic_energy_mgd = 1e-6;  ///< at rest when mean kinetic energy per grain < this × m̄|g|d̄
-    double max_time_s = 0.5;                   ///< simulated settling time at most
+    double settled_kinetic_energy_mgd = 0.02;  ///< at rest when a quench sets less than this × m̄|g|d̄ per grain moving
+    double max_time_s = 0.15;                  ///< simulated settling time at most
   };
   struct Output {
     double frame_interval_s = 0.005;      ///< simulated time between output frames
