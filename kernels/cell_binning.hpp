@@ -2,18 +2,14 @@
 // Cell binning: grains into a uniform grid of square-ish cells over the box [0,W]×[0,H].
 //
 // Output is a CSR layout: offset(c) .. offset(c+1) indexes sorted_grain, which lists the grains
-// of cell c in increasing grain index (stable). The result is unique, so it is deterministic
-// whatever the thread count: counts use integer atomics, and the order comes from sorting the
-// unique keys cell·N + grain.
+// of cell c in increasing grain index (stable), built by the deterministic bucket_sort.
 //
 // Cells are numbered row by row: c = cy·nx + cx. A grain outside the box is binned into the
 // nearest edge cell (detecting that is the caller's job, at the edge of the step).
 
 #include <Kokkos_Core.hpp>
-#include <Kokkos_Sort.hpp>
 
-#include <cstdint>
-
+#include "kernels/bucket_sort.hpp"
 #include "kernels/kokkos_compat.hpp"
 #include "kernels/precision.hpp"
 
@@ -75,25 +71,10 @@ void bin_grains(const Positions& positions, const CellGrid& grid, CellBins<typen
   bins.grid = grid;
 
   auto cell_of_grain = bins.cell_of_grain;
-  auto offset = bins.offset;
-  auto sorted = bins.sorted_grain;
-  Kokkos::deep_copy(offset, 0);
-  Kokkos::View<std::int64_t*, typename ExecSpace::memory_space> keys("cell_keys", n);
   Kokkos::parallel_for(
-      "grt::bin_grains::assign", Policy(0, n), KOKKOS_LAMBDA(const int i) {
-        const int c = grid.cell_of(positions(i, 0), positions(i, 1));
-        cell_of_grain(i) = c;
-        keys(i) = std::int64_t(c) * n + i;
-        Kokkos::atomic_fetch_add(&offset(c + 1), 1);
-      });
-  Kokkos::parallel_scan(
-      "grt::bin_grains::scan", Policy(0, cells + 1), KOKKOS_LAMBDA(const int c, int& partial, const bool final) {
-        partial += offset(c);
-        if (final) offset(c) = partial;
-      });
-  if (n > 0) Kokkos::sort(keys);
-  Kokkos::parallel_for(
-      "grt::bin_grains::order", Policy(0, n), KOKKOS_LAMBDA(const int k) { sorted(k) = int(keys(k) % n); });
+      "grt::bin_grains::assign", Policy(0, n),
+      KOKKOS_LAMBDA(const int i) { cell_of_grain(i) = grid.cell_of(positions(i, 0), positions(i, 1)); });
+  bucket_sort<ExecSpace>(cell_of_grain, n, bins.offset, bins.sorted_grain);
 }
 
 /// Permutation that puts grains in cell order: new grain k is old grain permutation(k).

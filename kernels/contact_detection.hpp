@@ -1,0 +1,282 @@
+#pragma once
+// Contact detection (DESIGN.md §1, contact dynamics step 2): from the cell bins, every grain
+// pair whose gap is below the alert distance, and every grain–wall contact of the box
+// [0,W]×[0,H], with what the contact projection needs.
+//
+// Contact record c, for c in [0, count) (the Views may be longer: their tail is unspecified):
+//   first(c)    grain i;
+//   second(c)   grain j > i, or a wall coded as wall_code(w) < 0;
+//   key(c)      contact_key(i, second): the same contact has the same key in every step while
+//               grain indices stay (warm starts match on it). Contacts are stored in increasing
+//               key: by i, then by j, then i's wall contacts in wall order (left, right, bottom,
+//               top);
+//   normal(c)   unit normal pointing from the second member to the first (from j to i, or from
+//               the wall into the box): an impulse λ ≥ 0 pushes i by +λn and j by −λn;
+//   gap_m(c)    |x_i − x_j| − (d_i + d_j)/2, or the distance to the wall − d_i/2 (negative =
+//               overlap);
+//   inv_mass_sum_per_kg(c)  w = 1/m_i + 1/m_j (1/m_i for a wall).
+// Two CSR views by grain:
+//   owned_offset(i) .. owned_offset(i+1)  the contacts with first == i (a contiguous key range);
+//   incident_offset(g) .. incident_offset(g+1) indexes `incident`, every contact grain g takes
+//   part in, in increasing contact index, coded c where g is first and −1−c where g is second
+//   (incident_contact, incident_sign): a grain gathers its impulses in a fixed order and knows
+//   their sign. A pair is listed under both grains, a wall contact under its grain.
+//
+// Precondition: cells of at least d_max + alert distance on each side (CellGrid::for_box(W, H,
+// d_max + alert)); then every pair with gap < alert lies in the 3×3 block of cells around
+// either grain. Two grains at the same point get the normal (0, 1).
+//
+// Deterministic: count per grain → scan → fill. Every grain visits its 3×3 block in a fixed
+// order (rows, then columns, then grains by index) and sorts its own short lists, so every
+// View is unique, whatever the thread count. No atomics.
+
+#include <Kokkos_Core.hpp>
+
+#include <cstdint>
+#include <string>
+
+#include "kernels/bucket_sort.hpp"
+#include "kernels/cell_binning.hpp"
+#include "kernels/grains.hpp"
+#include "kernels/kokkos_compat.hpp"
+#include "kernels/precision.hpp"
+
+namespace grt {
+
+/// The walls of the box [0,W]×[0,H], in key order.
+enum class Wall : int { left = 0, right = 1, bottom = 2, top = 3 };
+inline constexpr int wall_count = 4;
+
+/// A contact's second member is a grain index ≥ 0 or a wall coded in [−4, −1].
+KOKKOS_INLINE_FUNCTION constexpr int wall_code(int wall) {
+  return wall - wall_count;
+}
+KOKKOS_INLINE_FUNCTION constexpr bool is_wall(int second) {
+  return second < 0;
+}
+KOKKOS_INLINE_FUNCTION constexpr int wall_of(int second) {
+  return second + wall_count;
+}
+
+/// first in the high 32 bits, second as an unsigned 32-bit number in the low ones: a grain's
+/// pair contacts by increasing j, then its wall contacts (codes 2^32 − 4 .. 2^32 − 1).
+KOKKOS_INLINE_FUNCTION constexpr std::int64_t contact_key(int first, int second) {
+  return std::int64_t(std::uint64_t(std::uint32_t(first)) << 32 | std::uint64_t(std::uint32_t(second)));
+}
+
+/// Entries of `incident`: which contact, and the sign of its impulse on the listing grain.
+KOKKOS_INLINE_FUNCTION constexpr int incident_contact(int code) {
+  return code >= 0 ? code : -1 - code;
+}
+KOKKOS_INLINE_FUNCTION constexpr double incident_sign(int code) {
+  return code >= 0 ? 1.0 : -1.0;
+}
+
+/// Index of `key` in the increasing keys(begin .. end), or −1.
+template <class Keys>
+KOKKOS_INLINE_FUNCTION int find_key(const Keys& keys, int begin, int end, std::int64_t key) {
+  int lo = begin, hi = end;
+  while (lo < hi) {
+    const int mid = lo + (hi - lo) / 2;
+    if (keys(mid) < key)
+      lo = mid + 1;
+    else
+      hi = mid;
+  }
+  return lo < end && keys(lo) == key ? lo : -1;
+}
+
+struct DetectionSettings {
+  double width_m = 0.0;           ///< W of the box [0,W]×[0,H]
+  double height_m = 0.0;          ///< H
+  double alert_distance_m = 0.0;  ///< a pair or wall contact exists while its gap is below this
+};
+
+struct ContactGeometry {
+  double normal_x, normal_y, gap_m;
+};
+
+/// Gaps and normals from grain positions and diameters.
+template <class MemorySpace>
+struct GrainGeometry {
+  typename Grains<MemorySpace>::Vector position_m;
+  typename Grains<MemorySpace>::Scalar diameter_m;
+  double width_m, height_m;
+
+  /// Pair (i, j), normal from j to i. The caller orders i < j, so that the count and fill passes
+  /// of both grains see the bitwise same gap.
+  KOKKOS_INLINE_FUNCTION ContactGeometry pair(int i, int j) const {
+    const double dx = double(position_m(i, 0)) - double(position_m(j, 0));
+    const double dy = double(position_m(i, 1)) - double(position_m(j, 1));
+    const double distance = math::sqrt(dx * dx + dy * dy);
+    const double gap = distance - 0.5 * (double(diameter_m(i)) + double(diameter_m(j)));
+    if (distance > 0.0) return {dx / distance, dy / distance, gap};
+    return {0.0, 1.0, gap};
+  }
+  KOKKOS_INLINE_FUNCTION double pair_gap_m(int a, int b) const { return a < b ? pair(a, b).gap_m : pair(b, a).gap_m; }
+
+  KOKKOS_INLINE_FUNCTION ContactGeometry wall(int i, int w) const {
+    const double x = position_m(i, 0), y = position_m(i, 1), r = 0.5 * double(diameter_m(i));
+    if (w == int(Wall::left)) return {1.0, 0.0, x - r};
+    if (w == int(Wall::right)) return {-1.0, 0.0, width_m - x - r};
+    if (w == int(Wall::bottom)) return {0.0, 1.0, y - r};
+    return {0.0, -1.0, height_m - y - r};
+  }
+};
+
+/// Calls visit(j) for every grain j ≠ i in the 3×3 block of cells around i's cell: rows, then
+/// columns, in increasing order, and the grains of a cell in increasing index.
+template <class MemorySpace, class Visit>
+KOKKOS_INLINE_FUNCTION void for_each_neighbour(const CellBins<MemorySpace>& bins, int i, Visit&& visit) {
+  const int nx = bins.grid.nx, ny = bins.grid.ny;
+  const int cell = bins.cell_of_grain(i);
+  const int cx = cell % nx, cy = cell / nx;
+  for (int y = max_of(cy - 1, 0); y <= min_of(cy + 1, ny - 1); ++y)
+    for (int x = max_of(cx - 1, 0); x <= min_of(cx + 1, nx - 1); ++x)
+      for (int k = bins.offset(y * nx + x); k < bins.offset(y * nx + x + 1); ++k) {
+        const int j = bins.sorted_grain(k);
+        if (j != i) visit(j);
+      }
+}
+
+/// Sorts v(begin .. end) in place by increasing order_of(value): the lists here hold a grain's
+/// few contacts, where insertion sort is the cheapest stable sort.
+template <class View, class OrderOf>
+KOKKOS_INLINE_FUNCTION void insertion_sort(const View& v, int begin, int end, OrderOf order_of) {
+  for (int a = begin + 1; a < end; ++a) {
+    const auto item = v(a);
+    const auto order = order_of(item);
+    int b = a;
+    for (; b > begin && order < order_of(v(b - 1)); --b) v(b) = v(b - 1);
+    v(b) = item;
+  }
+}
+
+template <class MemorySpace>
+struct Contacts {
+  using IndexView = Kokkos::View<int*, MemorySpace>;
+  using KeyView = Kokkos::View<std::int64_t*, MemorySpace>;
+  using Vector = Kokkos::View<Real* [2], MemorySpace>;
+  using Scalar = Kokkos::View<Real*, MemorySpace>;
+
+  int count = 0;           ///< contacts
+  int incident_count = 0;  ///< entries of `incident`: two per pair, one per wall contact
+  IndexView first, second;
+  KeyView key;
+  Vector normal;
+  Scalar gap_m;
+  Scalar inv_mass_sum_per_kg;
+  IndexView owned_offset;     ///< [N + 1]
+  IndexView incident_offset;  ///< [N + 1]
+  IndexView incident;
+};
+
+namespace detail {
+
+/// Grows `view` to at least n entries (an eighth more, so a slowly growing contact count does
+/// not reallocate every step); its content is not kept.
+template <class View>
+void reserve_entries(View& view, int n, const std::string& label) {
+  if (int(view.extent(0)) < n) view = View(Kokkos::view_alloc(label, Kokkos::WithoutInitializing), n + n / 8);
+}
+
+template <class ExecSpace, class Mem>
+void count_contacts(const GrainGeometry<Mem>& geometry, const CellBins<Mem>& bins, double alert_m,
+                    const Contacts<Mem>& contacts, int n) {
+  auto owned_offset = contacts.owned_offset;
+  auto incident_offset = contacts.incident_offset;
+  Kokkos::parallel_for(
+      "grt::detect_contacts::count", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(const int i) {
+        int owned = 0, all = 0;
+        for_each_neighbour(bins, i, [&](const int j) {
+          if (geometry.pair_gap_m(i, j) < alert_m) {
+            ++all;
+            if (j > i) ++owned;
+          }
+        });
+        for (int w = 0; w < wall_count; ++w)
+          if (geometry.wall(i, w).gap_m < alert_m) ++owned, ++all;
+        owned_offset(i + 1) = owned;
+        incident_offset(i + 1) = all;
+      });
+}
+
+template <class ExecSpace, class Mem>
+void fill_owned_contacts(const GrainGeometry<Mem>& geometry, const CellBins<Mem>& bins, double alert_m,
+                         const typename Grains<Mem>::Scalar& inv_mass, const Contacts<Mem>& contacts, int n) {
+  auto k = contacts;
+  Kokkos::parallel_for(
+      "grt::detect_contacts::fill", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(const int i) {
+        const int begin = k.owned_offset(i);
+        int c = begin;
+        for_each_neighbour(bins, i, [&](const int j) {
+          if (j > i && geometry.pair(i, j).gap_m < alert_m) k.second(c++) = j;
+        });
+        insertion_sort(k.second, begin, c, [](const int j) { return j; });
+        for (int w = 0; w < wall_count; ++w)
+          if (geometry.wall(i, w).gap_m < alert_m) k.second(c++) = wall_code(w);
+        for (c = begin; c < k.owned_offset(i + 1); ++c) {
+          const int s = k.second(c);
+          const ContactGeometry g = is_wall(s) ? geometry.wall(i, wall_of(s)) : geometry.pair(i, s);
+          k.first(c) = i;
+          k.key(c) = contact_key(i, s);
+          k.normal(c, 0) = Real(g.normal_x);
+          k.normal(c, 1) = Real(g.normal_y);
+          k.gap_m(c) = Real(g.gap_m);
+          k.inv_mass_sum_per_kg(c) = inv_mass(i) + (is_wall(s) ? Real(0) : inv_mass(s));
+        }
+      });
+}
+
+/// Grain g lists the contacts (j, g), j < g, found in j's owned range by key and sorted by
+/// index (= by j), then its own contacts, which come later in key order.
+template <class ExecSpace, class Mem>
+void fill_incidence(const GrainGeometry<Mem>& geometry, const CellBins<Mem>& bins, double alert_m,
+                    const Contacts<Mem>& contacts, int n) {
+  auto k = contacts;
+  Kokkos::parallel_for(
+      "grt::detect_contacts::incidence", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(const int g) {
+        const int begin = k.incident_offset(g);
+        int p = begin;
+        for_each_neighbour(bins, g, [&](const int j) {
+          if (j < g && geometry.pair(j, g).gap_m < alert_m)
+            k.incident(p++) = -1 - find_key(k.key, k.owned_offset(j), k.owned_offset(j + 1), contact_key(j, g));
+        });
+        insertion_sort(k.incident, begin, p, [](const int code) { return incident_contact(code); });
+        for (int c = k.owned_offset(g); c < k.owned_offset(g + 1); ++c) k.incident(p++) = c;
+      });
+}
+
+}  // namespace detail
+
+/// Detects the contacts of `grains` binned in `bins` (see the precondition above) into
+/// `contacts`, reusing its Views where they are large enough.
+template <class ExecSpace>
+void detect_contacts(const Grains<typename ExecSpace::memory_space>& grains,
+                     const CellBins<typename ExecSpace::memory_space>& bins, const DetectionSettings& settings,
+                     Contacts<typename ExecSpace::memory_space>& contacts) {
+  using Mem = typename ExecSpace::memory_space;
+  const int n = int(grains.size());
+  const GrainGeometry<Mem> geometry{grains.position_m, grains.diameter_m, settings.width_m, settings.height_m};
+  const double alert_m = settings.alert_distance_m;
+  // Entry 0 of the offsets is 0 from allocation on and never written.
+  if (int(contacts.owned_offset.extent(0)) != n + 1) {
+    contacts.owned_offset = typename Contacts<Mem>::IndexView("contact_owned_offset", n + 1);
+    contacts.incident_offset = typename Contacts<Mem>::IndexView("contact_incident_offset", n + 1);
+  }
+  detail::count_contacts<ExecSpace>(geometry, bins, alert_m, contacts, n);
+  contacts.count = counts_to_offsets<ExecSpace>(contacts.owned_offset);
+  contacts.incident_count = counts_to_offsets<ExecSpace>(contacts.incident_offset);
+
+  detail::reserve_entries(contacts.first, contacts.count, "contact_first");
+  detail::reserve_entries(contacts.second, contacts.count, "contact_second");
+  detail::reserve_entries(contacts.key, contacts.count, "contact_key");
+  detail::reserve_entries(contacts.normal, contacts.count, "contact_normal");
+  detail::reserve_entries(contacts.gap_m, contacts.count, "contact_gap");
+  detail::reserve_entries(contacts.inv_mass_sum_per_kg, contacts.count, "contact_inv_mass_sum");
+  detail::reserve_entries(contacts.incident, contacts.incident_count, "contact_incident");
+  detail::fill_owned_contacts<ExecSpace>(geometry, bins, alert_m, grains.inv_mass_per_kg, contacts, n);
+  detail::fill_incidence<ExecSpace>(geometry, bins, alert_m, contacts, n);
+}
+
+}  // namespace grt
