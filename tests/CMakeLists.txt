@@ -25,4 +25,4 @@ grt_add_test(test_analysis test_analysis.cpp)
 grt_add_test(test_scene test_scene.cpp test_scene_files.cpp)
 # The shipped scenes and docs/scenes.md are read from the source tree.
 target_compile_definitions(test_scene PRIVATE GRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-grt_add_test(test_contacts test_contact_detection.cpp)
+grt_add_test(test_contacts test_contact_detection.cpp test_contact_colouring.cpp test_contact_projection.cpp)

@@ -1,0 +1,269 @@
+#pragma once
+// Contact projection (DESIGN.md §1, contact dynamics step 3): frictionless, perfectly inelastic
+// Moreau–Jean contact dynamics. Given the free velocities v* (gravity and gas force already in),
+// find impulses λ_c ≥ 0 and velocities
+//     v_i = v*_i + (1/m_i) Σ_c ±λ_c n_c          (+ where i is the contact's first member)
+// such that for every contact, with the relative normal velocity u_c = n_c·(v_i − v_j) (v_j = 0
+// for a wall),
+//     r_c = g_c⁺/Δt + u_c ≥ 0,   λ_c ≥ 0,   λ_c · r_c = 0.
+// The target gap g_c⁺ is the gap g_c itself where the grains are apart (g_c ≥ 0): the contact
+// may close, but not overlap, within the step. Where they already overlap (g_c < 0), it is
+// overlap_recovery · g_c, with overlap_recovery in (0, 1]: the step removes that fraction of the
+// overlap (at first order, x += Δt v), so an overlap is relaxed over several steps instead of
+// being pushed apart at once with a large velocity.
+//
+// The sweeps update one contact at a time as λ_c ← max(0, λ_c − ω r_c / w_c), w_c = 1/m_i +
+// 1/m_j, which with ω = 1 makes r_c = 0 exactly for that contact (or releases it). Two schemes:
+//   - projected Jacobi: every contact is updated from the previous iterate's velocities, with the
+//     relaxation factor ω; then each grain recomputes its velocity by gathering its contacts'
+//     impulses (CSR by grain, in increasing contact index). Converges for ω < 2/k when no grain
+//     has more than k contacts (Gershgorin bound on the Delassus operator scaled by its diagonal);
+//   - coloured Gauss–Seidel (ω = 1): colour by colour (kernels/contact_colouring.hpp), the
+//     contacts of a colour in parallel; each writes the velocities of its own grains, which no
+//     other contact of the colour touches, so every grain sees its updates in colour order.
+// At the end, both recompute the velocities from the impulses by the same gather, so the output
+// velocities are a fixed function of the impulses.
+//
+// Convergence: after each sweep, the relative impulse change max_c |Δλ_c| / max_c max(λ_c^old,
+// λ_c^new) (0 when all impulses stay zero). The solve stops once it is at most the tolerance, or
+// after max_iterations sweeps; it reports the sweeps used, the last change, and the largest
+// remaining violation max_c max(0, −(g_c⁺ + Δt·u_c)) in metres, with the final velocities.
+//
+// Warm start: warm_start_impulses copies the previous step's impulse of every contact whose key
+// is in the previous step's contact list (binary search over its sorted keys), 0 for new ones.
+//
+// Deterministic: every max is exact, every sum is a gather in a fixed order, and Gauss–Seidel's
+// updates of a grain come in colour order; no floating-point atomics.
+
+#include <Kokkos_Core.hpp>
+
+#include <string>
+
+#include "kernels/contact_colouring.hpp"
+#include "kernels/contact_detection.hpp"
+#include "kernels/grains.hpp"
+#include "kernels/kokkos_compat.hpp"
+
+namespace grt {
+
+enum class ProjectionScheme { jacobi, coloured_gauss_seidel };
+
+struct ProjectionSettings {
+  ProjectionScheme scheme = ProjectionScheme::coloured_gauss_seidel;
+  double dt_s = 0.0;
+  double overlap_recovery = 0.2;     ///< fraction of an existing overlap removed per step, in (0, 1]
+  double relative_tolerance = 1e-6;  ///< on the relative impulse change of a sweep
+  int max_iterations = 1000;         ///< sweeps at most
+  double jacobi_relaxation = 0.5;    ///< ω of projected Jacobi
+};
+
+struct ProjectionReport {
+  int iterations = 0;                    ///< sweeps done
+  double relative_impulse_change = 0.0;  ///< of the last sweep
+  double max_gap_violation_m = 0.0;      ///< largest max(0, −(g⁺ + Δt·u)) after the solve
+  bool converged = false;                ///< the change reached the tolerance
+};
+
+/// Impulses, one per contact (N·s); double whatever the grain precision, as sweeps to 1e-8 need.
+template <class MemorySpace>
+using ImpulseView = Kokkos::View<double*, MemorySpace>;
+
+/// What a solve keeps between steps: the colouring's Views (Gauss–Seidel only).
+template <class MemorySpace>
+struct ProjectionWorkspace {
+  ContactColouring<MemorySpace> colouring;
+};
+
+KOKKOS_INLINE_FUNCTION double target_gap_m(double gap_m, double overlap_recovery) {
+  return gap_m >= 0.0 ? gap_m : overlap_recovery * gap_m;
+}
+
+/// u_c = n_c·(v_i − v_j), v_j = 0 for a wall.
+template <class MemorySpace, class Velocity>
+KOKKOS_INLINE_FUNCTION double normal_velocity_mps(const Contacts<MemorySpace>& contacts, const Velocity& velocity,
+                                                  int c) {
+  const int i = contacts.first(c), j = contacts.second(c);
+  double vx = velocity(i, 0), vy = velocity(i, 1);
+  if (!is_wall(j)) vx -= velocity(j, 0), vy -= velocity(j, 1);
+  return double(contacts.normal(c, 0)) * vx + double(contacts.normal(c, 1)) * vy;
+}
+
+/// Copies the impulse of every contact found by key in `previous` (with `previous_impulse`), 0
+/// for the others, into `impulse`, which grows to the contact count if needed.
+template <class ExecSpace>
+void warm_start_impulses(const Contacts<typename ExecSpace::memory_space>& previous,
+                         const ImpulseView<typename ExecSpace::memory_space>& previous_impulse,
+                         const Contacts<typename ExecSpace::memory_space>& contacts,
+                         ImpulseView<typename ExecSpace::memory_space>& impulse) {
+  detail::reserve_entries(impulse, contacts.count, "contact_impulse");
+  auto old_key = previous.key;
+  auto key = contacts.key;
+  auto out = impulse;
+  const int old_count = previous.count;
+  Kokkos::parallel_for(
+      "grt::warm_start_impulses", Kokkos::RangePolicy<ExecSpace>(0, contacts.count), KOKKOS_LAMBDA(const int c) {
+        const int found = find_key(old_key, 0, old_count, key(c));
+        out(c) = found >= 0 ? previous_impulse(found) : 0.0;
+      });
+}
+
+/// velocity_i = free_velocity_i + inv_mass_i Σ_{c ∋ i} ±impulse_c n_c, summed in the grain's
+/// incidence order.
+template <class ExecSpace>
+void apply_impulses(const Contacts<typename ExecSpace::memory_space>& contacts,
+                    const typename Grains<typename ExecSpace::memory_space>::Scalar& inv_mass_per_kg,
+                    const typename Grains<typename ExecSpace::memory_space>::Vector& free_velocity_mps,
+                    const ImpulseView<typename ExecSpace::memory_space>& impulse_Ns,
+                    const typename Grains<typename ExecSpace::memory_space>::Vector& velocity_mps) {
+  auto k = contacts;
+  Kokkos::parallel_for(
+      "grt::apply_impulses", Kokkos::RangePolicy<ExecSpace>(0, free_velocity_mps.extent(0)),
+      KOKKOS_LAMBDA(const int g) {
+        double px = 0.0, py = 0.0;
+        for (int p = k.incident_offset(g); p < k.incident_offset(g + 1); ++p) {
+          const int code = k.incident(p);
+          const int c = incident_contact(code);
+          const double signed_impulse = incident_sign(code) * impulse_Ns(c);
+          px += signed_impulse * double(k.normal(c, 0));
+          py += signed_impulse * double(k.normal(c, 1));
+        }
+        velocity_mps(g, 0) = Real(double(free_velocity_mps(g, 0)) + double(inv_mass_per_kg(g)) * px);
+        velocity_mps(g, 1) = Real(double(free_velocity_mps(g, 1)) + double(inv_mass_per_kg(g)) * py);
+      });
+}
+
+namespace detail {
+
+/// The two maxima of a sweep, from which the relative impulse change follows.
+struct SweepChange {
+  double largest_change = 0.0;
+  double largest_impulse = 0.0;
+  void include(const SweepChange& other) {
+    largest_change = max_of(largest_change, other.largest_change);
+    largest_impulse = max_of(largest_impulse, other.largest_impulse);
+  }
+  double relative() const { return largest_impulse > 0.0 ? largest_change / largest_impulse : 0.0; }
+};
+
+/// The projected update of contact c from the current velocities, relaxed by ω.
+template <class MemorySpace, class Velocity>
+KOKKOS_INLINE_FUNCTION double projected_impulse(const Contacts<MemorySpace>& contacts, const Velocity& velocity,
+                                                double impulse, int c, double inv_dt, double recovery, double omega) {
+  const double residual_mps =
+      target_gap_m(contacts.gap_m(c), recovery) * inv_dt + normal_velocity_mps(contacts, velocity, c);
+  return max_of(0.0, impulse - omega * residual_mps / double(contacts.inv_mass_sum_per_kg(c)));
+}
+
+template <class ExecSpace, class Mem>
+SweepChange jacobi_sweep(const Contacts<Mem>& contacts, const typename Grains<Mem>::Scalar& inv_mass,
+                         const typename Grains<Mem>::Vector& free_velocity, const ImpulseView<Mem>& impulse,
+                         const typename Grains<Mem>::Vector& velocity, const ProjectionSettings& settings) {
+  const double inv_dt = 1.0 / settings.dt_s, recovery = settings.overlap_recovery;
+  const double omega = settings.jacobi_relaxation;
+  SweepChange change;
+  Kokkos::parallel_reduce(
+      std::string("grt::project_contacts::jacobi"), Kokkos::RangePolicy<ExecSpace>(0, contacts.count),
+      KOKKOS_LAMBDA(const int c, double& largest_change, double& largest_impulse) {
+        const double old = impulse(c);
+        const double updated = projected_impulse(contacts, velocity, old, c, inv_dt, recovery, omega);
+        impulse(c) = updated;
+        largest_change = max_of(largest_change, abs_of(updated - old));
+        largest_impulse = max_of(largest_impulse, max_of(updated, old));
+      },
+      Kokkos::Max<double>(change.largest_change), Kokkos::Max<double>(change.largest_impulse));
+  apply_impulses<ExecSpace>(contacts, inv_mass, free_velocity, impulse, velocity);
+  return change;
+}
+
+template <class ExecSpace, class Mem>
+SweepChange gauss_seidel_colour(const Contacts<Mem>& contacts, const ContactColouring<Mem>& colouring, int colour,
+                                const typename Grains<Mem>::Scalar& inv_mass, const ImpulseView<Mem>& impulse,
+                                const typename Grains<Mem>::Vector& velocity, const ProjectionSettings& settings) {
+  const double inv_dt = 1.0 / settings.dt_s, recovery = settings.overlap_recovery;
+  auto by_colour = colouring.colour_contact;
+  SweepChange change;
+  Kokkos::parallel_reduce(
+      std::string("grt::project_contacts::gauss_seidel"),
+      Kokkos::RangePolicy<ExecSpace>(colouring.colour_offset_host(colour), colouring.colour_offset_host(colour + 1)),
+      KOKKOS_LAMBDA(const int p, double& largest_change, double& largest_impulse) {
+        const int c = by_colour(p);
+        const double old = impulse(c);
+        const double updated = projected_impulse(contacts, velocity, old, c, inv_dt, recovery, 1.0);
+        impulse(c) = updated;
+        const double dx = (updated - old) * double(contacts.normal(c, 0));
+        const double dy = (updated - old) * double(contacts.normal(c, 1));
+        const int i = contacts.first(c), j = contacts.second(c);
+        velocity(i, 0) += Real(double(inv_mass(i)) * dx);
+        velocity(i, 1) += Real(double(inv_mass(i)) * dy);
+        if (!is_wall(j)) {
+          velocity(j, 0) -= Real(double(inv_mass(j)) * dx);
+          velocity(j, 1) -= Real(double(inv_mass(j)) * dy);
+        }
+        largest_change = max_of(largest_change, abs_of(updated - old));
+        largest_impulse = max_of(largest_impulse, max_of(updated, old));
+      },
+      Kokkos::Max<double>(change.largest_change), Kokkos::Max<double>(change.largest_impulse));
+  return change;
+}
+
+template <class ExecSpace, class Mem>
+SweepChange gauss_seidel_sweep(const Contacts<Mem>& contacts, const ContactColouring<Mem>& colouring,
+                               const typename Grains<Mem>::Scalar& inv_mass, const ImpulseView<Mem>& impulse,
+                               const typename Grains<Mem>::Vector& velocity, const ProjectionSettings& settings) {
+  SweepChange change;
+  for (int k = 0; k < colouring.colour_count; ++k)
+    change.include(gauss_seidel_colour<ExecSpace>(contacts, colouring, k, inv_mass, impulse, velocity, settings));
+  return change;
+}
+
+template <class ExecSpace, class Mem>
+double max_gap_violation_m(const Contacts<Mem>& contacts, const typename Grains<Mem>::Vector& velocity,
+                           const ProjectionSettings& settings) {
+  const double dt = settings.dt_s, recovery = settings.overlap_recovery;
+  double violation = 0.0;
+  Kokkos::parallel_reduce(
+      "grt::project_contacts::violation", Kokkos::RangePolicy<ExecSpace>(0, contacts.count),
+      KOKKOS_LAMBDA(const int c, double& largest) {
+        const double predicted =
+            target_gap_m(contacts.gap_m(c), recovery) + dt * normal_velocity_mps(contacts, velocity, c);
+        largest = max_of(largest, -predicted);
+      },
+      Kokkos::Max<double>(violation));
+  return max_of(0.0, violation);
+}
+
+}  // namespace detail
+
+/// Solves for the impulses of `contacts` (in: the warm start, out: the solution; at least
+/// contacts.count entries) and writes the corrected velocities to `velocity_mps` (not the same
+/// View as `free_velocity_mps`). See the top of this header.
+template <class ExecSpace>
+ProjectionReport project_contacts(const Contacts<typename ExecSpace::memory_space>& contacts,
+                                  const typename Grains<typename ExecSpace::memory_space>::Scalar& inv_mass_per_kg,
+                                  const typename Grains<typename ExecSpace::memory_space>::Vector& free_velocity_mps,
+                                  const ImpulseView<typename ExecSpace::memory_space>& impulse_Ns,
+                                  const typename Grains<typename ExecSpace::memory_space>::Vector& velocity_mps,
+                                  const ProjectionSettings& settings,
+                                  ProjectionWorkspace<typename ExecSpace::memory_space>& workspace) {
+  const bool gauss_seidel = settings.scheme == ProjectionScheme::coloured_gauss_seidel;
+  if (gauss_seidel) colour_contacts<ExecSpace>(contacts, workspace.colouring);
+  apply_impulses<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns, velocity_mps);
+
+  ProjectionReport report;
+  report.converged = contacts.count == 0;
+  while (!report.converged && report.iterations < settings.max_iterations) {
+    const detail::SweepChange change =
+        gauss_seidel ? detail::gauss_seidel_sweep<ExecSpace>(contacts, workspace.colouring, inv_mass_per_kg, impulse_Ns,
+                                                             velocity_mps, settings)
+                     : detail::jacobi_sweep<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns,
+                                                       velocity_mps, settings);
+    ++report.iterations;
+    report.relative_impulse_change = change.relative();
+    report.converged = report.relative_impulse_change <= settings.relative_tolerance;
+  }
+  if (gauss_seidel) apply_impulses<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns, velocity_mps);
+  report.max_gap_violation_m = detail::max_gap_violation_m<ExecSpace>(contacts, velocity_mps, settings);
+  return report;
+}
+
+}  // namespace grt
