@@ -1,15 +1,15 @@
 #pragma once
-// Stable bucket sort of item indices: the CSR layout that cell binning (grains by cell) and
-// contact colouring (contacts by colour) both need.
+// Counting sort of item indices into buckets, for many small buckets (grains by cell): the CSR
+// layout offset(b) .. offset(b+1) indexing `sorted`, which lists the items of bucket b in
+// increasing item index.
 //
-// offset(b) .. offset(b+1) indexes sorted, which lists the items of bucket b in increasing item
-// index. The result is unique, so it is deterministic whatever the thread count: counts use
-// integer atomics, and the order comes from sorting the unique keys bucket·n + item.
+// Deterministic whatever the thread count: counts and slots come from integer atomics, so the
+// order in which items land in their bucket's segment depends on the threads, but each segment
+// is then sorted, and the result is unique. The segment sort is an insertion sort, quadratic in
+// a bucket's size: fine for cells that hold a few grains, not for a few huge buckets.
 
 #include <Kokkos_Core.hpp>
-#include <Kokkos_Sort.hpp>
 
-#include <cstdint>
 #include <string>
 
 namespace grt {
@@ -30,6 +30,19 @@ int counts_to_offsets(const Kokkos::View<int*, typename ExecSpace::memory_space>
   return total;
 }
 
+/// Sorts v(begin .. end) in place by increasing order_of(value): stable, and the cheapest sort
+/// for the few entries of a cell or of a grain's contact list.
+template <class View, class OrderOf>
+KOKKOS_INLINE_FUNCTION void insertion_sort(const View& v, int begin, int end, OrderOf order_of) {
+  for (int a = begin + 1; a < end; ++a) {
+    const auto item = v(a);
+    const auto order = order_of(item);
+    int b = a;
+    for (; b > begin && order < order_of(v(b - 1)); --b) v(b) = v(b - 1);
+    v(b) = item;
+  }
+}
+
 /// Sorts the items 0..n-1 by bucket(item), from 0 to one less than the buckets, which are as many
 /// as `offset` has entries minus one. `sorted` needs at least n entries; `bucket` is read in its
 /// first n entries.
@@ -37,19 +50,21 @@ template <class ExecSpace, class Buckets>
 void bucket_sort(const Buckets& bucket, int n, const Kokkos::View<int*, typename ExecSpace::memory_space>& offset,
                  const Kokkos::View<int*, typename ExecSpace::memory_space>& sorted) {
   using Policy = Kokkos::RangePolicy<ExecSpace>;
+  const int buckets = int(offset.extent(0)) - 1;
   Kokkos::deep_copy(offset, 0);
-  Kokkos::View<std::int64_t*, typename ExecSpace::memory_space> keys(
-      Kokkos::view_alloc(std::string("bucket_keys"), Kokkos::WithoutInitializing), n);
   Kokkos::parallel_for(
-      "grt::bucket_sort::count", Policy(0, n), KOKKOS_LAMBDA(const int i) {
-        const int b = bucket(i);
-        keys(i) = std::int64_t(b) * n + i;
-        Kokkos::atomic_fetch_add(&offset(b + 1), 1);
-      });
+      "grt::bucket_sort::count", Policy(0, n),
+      KOKKOS_LAMBDA(const int i) { Kokkos::atomic_fetch_add(&offset(bucket(i) + 1), 1); });
   counts_to_offsets<ExecSpace>(offset);
-  if (n > 0) Kokkos::sort(keys);
+  Kokkos::View<int*, typename ExecSpace::memory_space> cursor(
+      Kokkos::view_alloc(std::string("bucket_cursor"), Kokkos::WithoutInitializing), buckets);
+  Kokkos::deep_copy(cursor, Kokkos::subview(offset, Kokkos::make_pair(0, buckets)));
   Kokkos::parallel_for(
-      "grt::bucket_sort::order", Policy(0, n), KOKKOS_LAMBDA(const int k) { sorted(k) = int(keys(k) % n); });
+      "grt::bucket_sort::place", Policy(0, n),
+      KOKKOS_LAMBDA(const int i) { sorted(Kokkos::atomic_fetch_add(&cursor(bucket(i)), 1)) = i; });
+  Kokkos::parallel_for(
+      "grt::bucket_sort::order", Policy(0, buckets),
+      KOKKOS_LAMBDA(const int b) { insertion_sort(sorted, offset(b), offset(b + 1), [](const int i) { return i; }); });
 }
 
 }  // namespace grt

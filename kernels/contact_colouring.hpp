@@ -3,14 +3,21 @@
 // one colour share a grain (a wall contact touches only its grain), so the contacts of a colour
 // can be updated in parallel, each writing its own grains' velocities.
 //
-// The algorithm is Jones–Plassmann greedy colouring with deterministic priorities. Each contact
-// has the priority (hash(key), index), hash = splitmix64, which is pseudo-random, so the rounds
-// below stay few (O(log contacts) in practice). In every round, each uncoloured contact whose
-// priority beats that of every uncoloured contact sharing a grain with it takes the smallest
-// colour that none of its coloured neighbours has. A round reads the colours of the round before
-// and writes a second View, so the result does not depend on thread count or timing: it is the
-// unique colouring of these rules. It uses at most (largest number of contacts sharing a grain
-// with one contact) + 1 colours.
+// The algorithm colours in rounds with random proposals and deterministic conflict resolution
+// (after Luby and Johansson). A contact's neighbours are the contacts sharing a grain with it;
+// with a neighbours, its palette is the colours 0 .. a, of which its coloured neighbours take at
+// most a. A round has two passes over the uncoloured contacts:
+//   1. each proposes one of its free palette colours, picked by hash(hash(key) + round) modulo
+//      their number (hash = splitmix64);
+//   2. each keeps its proposal unless an uncoloured neighbour with a higher priority (hash(key),
+//      index) proposed the same colour; the others try again in the next round.
+// Pass 1 reads only the colours of the rounds before, pass 2 only those and the proposals, and
+// each writes its own View, so the result does not depend on thread count or timing: it is the
+// unique colouring of these rules. The highest-priority uncoloured contact always keeps its
+// proposal, and as proposals spread over the palette, most do: the rounds are few, unlike
+// greedy smallest-colour rounds, where all proposals collide on the small colours. At the end
+// the colours that occur are numbered consecutively, in order; there are at most (largest
+// number of neighbours of a contact) + 1.
 //
 // Output: colour(c) for c in [0, count); colour_offset(k) .. colour_offset(k+1) indexes
 // colour_contact, the contacts of colour k by increasing index (with a host copy of the offsets
@@ -22,7 +29,6 @@
 #include <string>
 #include <utility>
 
-#include "kernels/bucket_sort.hpp"
 #include "kernels/contact_detection.hpp"
 
 namespace grt {
@@ -31,12 +37,12 @@ template <class MemorySpace>
 struct ContactColouring {
   using IndexView = Kokkos::View<int*, MemorySpace>;
   int colour_count = 0;
-  int rounds = 0;  ///< Jones–Plassmann rounds used
+  int rounds = 0;  ///< rounds used
   IndexView colour;
   IndexView colour_offset;  ///< [colour_count + 1]
   IndexView colour_contact;
   typename IndexView::HostMirror colour_offset_host;
-  IndexView next_colour;  ///< the second buffer of the rounds
+  IndexView proposal, next_colour;  ///< the scratch Views of the rounds
 };
 
 KOKKOS_INLINE_FUNCTION std::uint64_t colouring_hash(std::int64_t key) {
@@ -59,47 +65,126 @@ KOKKOS_INLINE_FUNCTION void for_each_adjacent_contact(const Contacts<MemorySpace
 
 namespace detail {
 
-/// Smallest colour ≥ 0 that no adjacent contact has in `colour`, looked for 64 colours at a time.
+KOKKOS_INLINE_FUNCTION int count_bits(std::uint64_t bits) {
+  int n = 0;
+  for (; bits != 0; bits &= bits - 1) ++n;
+  return n;
+}
+
+/// Contacts sharing a grain with c.
+template <class MemorySpace>
+KOKKOS_INLINE_FUNCTION int adjacent_count(const Contacts<MemorySpace>& contacts, int c) {
+  const auto& offset = contacts.incident_offset;
+  const int i = contacts.first(c), j = contacts.second(c);
+  return offset(i + 1) - offset(i) - 1 + (is_wall(j) ? 0 : offset(j + 1) - offset(j) - 1);
+}
+
+/// The free colours of c's palette in [base, base + 64), as bits.
 template <class MemorySpace, class Colours>
-KOKKOS_INLINE_FUNCTION int smallest_free_colour(const Contacts<MemorySpace>& contacts, const Colours& colour, int c) {
+KOKKOS_INLINE_FUNCTION std::uint64_t free_palette_bits(const Contacts<MemorySpace>& contacts, const Colours& colour,
+                                                       int c, int palette, int base) {
+  const int width = min_of(64, palette - base);
+  std::uint64_t free = width == 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << width) - 1;
+  for_each_adjacent_contact(contacts, c, [&](const int d) {
+    const int k = colour(d) - base;
+    if (k >= 0 && k < width) free &= ~(std::uint64_t(1) << k);
+  });
+  return free;
+}
+
+/// The free palette colour of c number `pick` modulo their number, counted from colour 0.
+template <class MemorySpace, class Colours>
+KOKKOS_INLINE_FUNCTION int pick_free_colour(const Contacts<MemorySpace>& contacts, const Colours& colour, int c,
+                                            std::uint64_t pick) {
+  const int palette = adjacent_count(contacts, c) + 1;
+  const std::uint64_t first_window = free_palette_bits(contacts, colour, c, palette, 0);  // usually all of it
+  int free_count = count_bits(first_window);
+  for (int base = 64; base < palette; base += 64)
+    free_count += count_bits(free_palette_bits(contacts, colour, c, palette, base));
+  int k = int(pick % std::uint64_t(free_count));
   for (int base = 0;; base += 64) {
-    std::uint64_t used = 0;
-    for_each_adjacent_contact(contacts, c, [&](const int d) {
-      const int k = colour(d) - base;
-      if (k >= 0 && k < 64) used |= std::uint64_t(1) << k;
-    });
-    if (used != ~std::uint64_t(0)) {
-      int k = 0;
-      while ((used >> k) & 1u) ++k;
-      return base + k;
+    std::uint64_t free = base == 0 ? first_window : free_palette_bits(contacts, colour, c, palette, base);
+    const int here = count_bits(free);
+    if (k < here) {
+      for (; k > 0; --k) free &= free - 1;  // drop the k lowest free colours
+      int bit = 0;
+      while (((free >> bit) & 1u) == 0) ++bit;
+      return base + bit;
     }
+    k -= here;
   }
 }
 
-/// One Jones–Plassmann round from `colour` into `next`; returns the contacts still uncoloured.
+/// One round from `colour` into `next` (see above); returns the contacts still uncoloured.
 template <class ExecSpace, class Mem>
-int colouring_round(const Contacts<Mem>& contacts, const Kokkos::View<int*, Mem>& colour,
-                    const Kokkos::View<int*, Mem>& next) {
+int colouring_round(const Contacts<Mem>& contacts, int round, const Kokkos::View<int*, Mem>& colour,
+                    const Kokkos::View<int*, Mem>& proposal, const Kokkos::View<int*, Mem>& next) {
+  using Policy = Kokkos::RangePolicy<ExecSpace>;
+  Kokkos::parallel_for(
+      "grt::colour_contacts::propose", Policy(0, contacts.count), KOKKOS_LAMBDA(const int c) {
+        if (colour(c) >= 0) return;
+        const std::uint64_t pick = colouring_hash(std::int64_t(colouring_hash(contacts.key(c)) + std::uint64_t(round)));
+        proposal(c) = pick_free_colour(contacts, colour, c, pick);
+      });
   int uncoloured = 0;
   Kokkos::parallel_reduce(
-      "grt::colour_contacts::round", Kokkos::RangePolicy<ExecSpace>(0, contacts.count),
+      "grt::colour_contacts::resolve", Policy(0, contacts.count),
       KOKKOS_LAMBDA(const int c, int& left) {
         if (colour(c) >= 0) {
           next(c) = colour(c);
           return;
         }
         const std::uint64_t mine = colouring_hash(contacts.key(c));
-        bool wins = true;
+        bool keeps = true;
         for_each_adjacent_contact(contacts, c, [&](const int d) {
-          if (colour(d) >= 0) return;
+          if (colour(d) >= 0 || proposal(d) != proposal(c)) return;
           const std::uint64_t theirs = colouring_hash(contacts.key(d));
-          if (theirs > mine || (theirs == mine && d > c)) wins = false;
+          if (theirs > mine || (theirs == mine && d > c)) keeps = false;
         });
-        next(c) = wins ? smallest_free_colour(contacts, colour, c) : -1;
-        if (!wins) ++left;
+        next(c) = keeps ? proposal(c) : -1;
+        if (!keeps) ++left;
       },
       uncoloured);
   return uncoloured;
+}
+
+/// Lists the contacts of each colour by increasing index, one scan per colour (cheap next to
+/// the rounds, where a bucket sort would have a few huge buckets to order), and numbers the
+/// colours that occur consecutively, in their order: a colour of the palette may stay unused.
+template <class ExecSpace, class Mem>
+void list_by_colour(ContactColouring<Mem>& colouring, int count, int palette_colours) {
+  auto colour = colouring.colour;
+  auto by_colour = colouring.colour_contact;
+  Kokkos::View<int*, Kokkos::HostSpace> offset("colour_offset", palette_colours + 1);
+  Kokkos::View<int*, Mem> renumbered("colour_renumbered", palette_colours);
+  auto renumbered_host = Kokkos::create_mirror_view(renumbered);
+  int used = 0;
+  for (int k = 0; k < palette_colours; ++k) {
+    const int base = offset(used);
+    int found = 0;
+    Kokkos::parallel_scan(
+        "grt::colour_contacts::list", Kokkos::RangePolicy<ExecSpace>(0, count),
+        KOKKOS_LAMBDA(const int c, int& partial, const bool final) {
+          if (colour(c) != k) return;
+          if (final) by_colour(base + partial) = c;
+          ++partial;
+        },
+        found);
+    renumbered_host(k) = used;
+    if (found > 0) offset(++used) = base + found;
+  }
+  colouring.colour_count = used;
+  if (int(colouring.colour_offset.extent(0)) != used + 1) {
+    colouring.colour_offset = Kokkos::View<int*, Mem>("contact_colour_offset", used + 1);
+    colouring.colour_offset_host = Kokkos::create_mirror_view(colouring.colour_offset);
+  }
+  for (int k = 0; k <= used; ++k) colouring.colour_offset_host(k) = offset(k);
+  Kokkos::deep_copy(colouring.colour_offset, colouring.colour_offset_host);
+  if (used == palette_colours) return;
+  Kokkos::deep_copy(renumbered, renumbered_host);
+  Kokkos::parallel_for(
+      "grt::colour_contacts::renumber", Kokkos::RangePolicy<ExecSpace>(0, count),
+      KOKKOS_LAMBDA(const int c) { colour(c) = renumbered(colour(c)); });
 }
 
 }  // namespace detail
@@ -108,15 +193,16 @@ int colouring_round(const Contacts<Mem>& contacts, const Kokkos::View<int*, Mem>
 template <class ExecSpace>
 void colour_contacts(const Contacts<typename ExecSpace::memory_space>& contacts,
                      ContactColouring<typename ExecSpace::memory_space>& colouring) {
-  using Mem = typename ExecSpace::memory_space;
   const int count = contacts.count;
   detail::reserve_entries(colouring.colour, count, "contact_colour");
+  detail::reserve_entries(colouring.proposal, count, "contact_colour_proposal");
   detail::reserve_entries(colouring.next_colour, count, "contact_next_colour");
   detail::reserve_entries(colouring.colour_contact, count, "contact_by_colour");
   Kokkos::deep_copy(colouring.colour, -1);
   colouring.rounds = 0;
   for (int left = count; left > 0; ++colouring.rounds) {
-    left = detail::colouring_round<ExecSpace>(contacts, colouring.colour, colouring.next_colour);
+    left = detail::colouring_round<ExecSpace>(contacts, colouring.rounds, colouring.colour, colouring.proposal,
+                                              colouring.next_colour);
     std::swap(colouring.colour, colouring.next_colour);
   }
   int largest = -1;
@@ -124,11 +210,7 @@ void colour_contacts(const Contacts<typename ExecSpace::memory_space>& contacts,
   Kokkos::parallel_reduce(
       "grt::colour_contacts::count", Kokkos::RangePolicy<ExecSpace>(0, count),
       KOKKOS_LAMBDA(const int c, int& m) { m = max_of(m, colour(c)); }, Kokkos::Max<int>(largest));
-  colouring.colour_count = count > 0 ? largest + 1 : 0;
-  if (int(colouring.colour_offset.extent(0)) != colouring.colour_count + 1)
-    colouring.colour_offset = Kokkos::View<int*, Mem>("contact_colour_offset", colouring.colour_count + 1);
-  bucket_sort<ExecSpace>(colouring.colour, count, colouring.colour_offset, colouring.colour_contact);
-  colouring.colour_offset_host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), colouring.colour_offset);
+  detail::list_by_colour<ExecSpace>(colouring, count, count > 0 ? largest + 1 : 0);
 }
 
 }  // namespace grt

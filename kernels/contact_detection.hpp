@@ -1,7 +1,8 @@
 #pragma once
 // Contact detection (DESIGN.md §1, contact dynamics step 2): from the cell bins, every grain
-// pair whose gap is below the alert distance, and every grain–wall contact of the box
-// [0,W]×[0,H], with what the contact projection needs.
+// pair whose gap is below the alert distance (tested on squared distances, see
+// GrainGeometry::pair_in_contact), and every grain–wall contact of the box [0,W]×[0,H] with a
+// gap below it, with what the contact projection needs.
 //
 // Contact record c, for c in [0, count) (the Views may be longer: their tail is unspecified):
 //   first(c)    grain i;
@@ -101,10 +102,20 @@ template <class MemorySpace>
 struct GrainGeometry {
   typename Grains<MemorySpace>::Vector position_m;
   typename Grains<MemorySpace>::Scalar diameter_m;
-  double width_m, height_m;
+  double width_m, height_m, alert_m;
 
-  /// Pair (i, j), normal from j to i. The caller orders i < j, so that the count and fill passes
-  /// of both grains see the bitwise same gap.
+  /// Whether grains a and b are in contact, gap < alert, tested without a square root as
+  /// |x_a − x_b|² < ((d_a + d_b)/2 + alert)², the same way round whatever the order of a, b.
+  KOKKOS_INLINE_FUNCTION bool pair_in_contact(int a, int b) const {
+    const int i = min_of(a, b), j = max_of(a, b);
+    const double dx = double(position_m(i, 0)) - double(position_m(j, 0));
+    const double dy = double(position_m(i, 1)) - double(position_m(j, 1));
+    const double reach = 0.5 * (double(diameter_m(i)) + double(diameter_m(j))) + alert_m;
+    return dx * dx + dy * dy < reach * reach;
+  }
+  KOKKOS_INLINE_FUNCTION bool wall_in_contact(int i, int w) const { return wall(i, w).gap_m < alert_m; }
+
+  /// Pair (i, j), normal from j to i.
   KOKKOS_INLINE_FUNCTION ContactGeometry pair(int i, int j) const {
     const double dx = double(position_m(i, 0)) - double(position_m(j, 0));
     const double dy = double(position_m(i, 1)) - double(position_m(j, 1));
@@ -113,7 +124,6 @@ struct GrainGeometry {
     if (distance > 0.0) return {dx / distance, dy / distance, gap};
     return {0.0, 1.0, gap};
   }
-  KOKKOS_INLINE_FUNCTION double pair_gap_m(int a, int b) const { return a < b ? pair(a, b).gap_m : pair(b, a).gap_m; }
 
   KOKKOS_INLINE_FUNCTION ContactGeometry wall(int i, int w) const {
     const double x = position_m(i, 0), y = position_m(i, 1), r = 0.5 * double(diameter_m(i));
@@ -125,31 +135,19 @@ struct GrainGeometry {
 };
 
 /// Calls visit(j) for every grain j ≠ i in the 3×3 block of cells around i's cell: rows, then
-/// columns, in increasing order, and the grains of a cell in increasing index.
+/// columns, in increasing order, and the grains of a cell in increasing index. The cells of one
+/// row of the block are adjacent in the bins, so each row is one contiguous range.
 template <class MemorySpace, class Visit>
 KOKKOS_INLINE_FUNCTION void for_each_neighbour(const CellBins<MemorySpace>& bins, int i, Visit&& visit) {
   const int nx = bins.grid.nx, ny = bins.grid.ny;
   const int cell = bins.cell_of_grain(i);
   const int cx = cell % nx, cy = cell / nx;
+  const int x_first = max_of(cx - 1, 0), x_last = min_of(cx + 1, nx - 1);
   for (int y = max_of(cy - 1, 0); y <= min_of(cy + 1, ny - 1); ++y)
-    for (int x = max_of(cx - 1, 0); x <= min_of(cx + 1, nx - 1); ++x)
-      for (int k = bins.offset(y * nx + x); k < bins.offset(y * nx + x + 1); ++k) {
-        const int j = bins.sorted_grain(k);
-        if (j != i) visit(j);
-      }
-}
-
-/// Sorts v(begin .. end) in place by increasing order_of(value): the lists here hold a grain's
-/// few contacts, where insertion sort is the cheapest stable sort.
-template <class View, class OrderOf>
-KOKKOS_INLINE_FUNCTION void insertion_sort(const View& v, int begin, int end, OrderOf order_of) {
-  for (int a = begin + 1; a < end; ++a) {
-    const auto item = v(a);
-    const auto order = order_of(item);
-    int b = a;
-    for (; b > begin && order < order_of(v(b - 1)); --b) v(b) = v(b - 1);
-    v(b) = item;
-  }
+    for (int k = bins.offset(y * nx + x_first); k < bins.offset(y * nx + x_last + 1); ++k) {
+      const int j = bins.sorted_grain(k);
+      if (j != i) visit(j);
+    }
 }
 
 template <class MemorySpace>
@@ -181,28 +179,28 @@ void reserve_entries(View& view, int n, const std::string& label) {
 }
 
 template <class ExecSpace, class Mem>
-void count_contacts(const GrainGeometry<Mem>& geometry, const CellBins<Mem>& bins, double alert_m,
-                    const Contacts<Mem>& contacts, int n) {
+void count_contacts(const GrainGeometry<Mem>& geometry, const CellBins<Mem>& bins, const Contacts<Mem>& contacts,
+                    int n) {
   auto owned_offset = contacts.owned_offset;
   auto incident_offset = contacts.incident_offset;
   Kokkos::parallel_for(
       "grt::detect_contacts::count", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(const int i) {
         int owned = 0, all = 0;
         for_each_neighbour(bins, i, [&](const int j) {
-          if (geometry.pair_gap_m(i, j) < alert_m) {
+          if (geometry.pair_in_contact(i, j)) {
             ++all;
             if (j > i) ++owned;
           }
         });
         for (int w = 0; w < wall_count; ++w)
-          if (geometry.wall(i, w).gap_m < alert_m) ++owned, ++all;
+          if (geometry.wall_in_contact(i, w)) ++owned, ++all;
         owned_offset(i + 1) = owned;
         incident_offset(i + 1) = all;
       });
 }
 
 template <class ExecSpace, class Mem>
-void fill_owned_contacts(const GrainGeometry<Mem>& geometry, const CellBins<Mem>& bins, double alert_m,
+void fill_owned_contacts(const GrainGeometry<Mem>& geometry, const CellBins<Mem>& bins,
                          const typename Grains<Mem>::Scalar& inv_mass, const Contacts<Mem>& contacts, int n) {
   auto k = contacts;
   Kokkos::parallel_for(
@@ -210,11 +208,11 @@ void fill_owned_contacts(const GrainGeometry<Mem>& geometry, const CellBins<Mem>
         const int begin = k.owned_offset(i);
         int c = begin;
         for_each_neighbour(bins, i, [&](const int j) {
-          if (j > i && geometry.pair(i, j).gap_m < alert_m) k.second(c++) = j;
+          if (j > i && geometry.pair_in_contact(i, j)) k.second(c++) = j;
         });
         insertion_sort(k.second, begin, c, [](const int j) { return j; });
         for (int w = 0; w < wall_count; ++w)
-          if (geometry.wall(i, w).gap_m < alert_m) k.second(c++) = wall_code(w);
+          if (geometry.wall_in_contact(i, w)) k.second(c++) = wall_code(w);
         for (c = begin; c < k.owned_offset(i + 1); ++c) {
           const int s = k.second(c);
           const ContactGeometry g = is_wall(s) ? geometry.wall(i, wall_of(s)) : geometry.pair(i, s);
@@ -231,15 +229,15 @@ void fill_owned_contacts(const GrainGeometry<Mem>& geometry, const CellBins<Mem>
 /// Grain g lists the contacts (j, g), j < g, found in j's owned range by key and sorted by
 /// index (= by j), then its own contacts, which come later in key order.
 template <class ExecSpace, class Mem>
-void fill_incidence(const GrainGeometry<Mem>& geometry, const CellBins<Mem>& bins, double alert_m,
-                    const Contacts<Mem>& contacts, int n) {
+void fill_incidence(const GrainGeometry<Mem>& geometry, const CellBins<Mem>& bins, const Contacts<Mem>& contacts,
+                    int n) {
   auto k = contacts;
   Kokkos::parallel_for(
       "grt::detect_contacts::incidence", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(const int g) {
         const int begin = k.incident_offset(g);
         int p = begin;
         for_each_neighbour(bins, g, [&](const int j) {
-          if (j < g && geometry.pair(j, g).gap_m < alert_m)
+          if (j < g && geometry.pair_in_contact(j, g))
             k.incident(p++) = -1 - find_key(k.key, k.owned_offset(j), k.owned_offset(j + 1), contact_key(j, g));
         });
         insertion_sort(k.incident, begin, p, [](const int code) { return incident_contact(code); });
@@ -257,14 +255,14 @@ void detect_contacts(const Grains<typename ExecSpace::memory_space>& grains,
                      Contacts<typename ExecSpace::memory_space>& contacts) {
   using Mem = typename ExecSpace::memory_space;
   const int n = int(grains.size());
-  const GrainGeometry<Mem> geometry{grains.position_m, grains.diameter_m, settings.width_m, settings.height_m};
-  const double alert_m = settings.alert_distance_m;
+  const GrainGeometry<Mem> geometry{grains.position_m, grains.diameter_m, settings.width_m, settings.height_m,
+                                    settings.alert_distance_m};
   // Entry 0 of the offsets is 0 from allocation on and never written.
   if (int(contacts.owned_offset.extent(0)) != n + 1) {
     contacts.owned_offset = typename Contacts<Mem>::IndexView("contact_owned_offset", n + 1);
     contacts.incident_offset = typename Contacts<Mem>::IndexView("contact_incident_offset", n + 1);
   }
-  detail::count_contacts<ExecSpace>(geometry, bins, alert_m, contacts, n);
+  detail::count_contacts<ExecSpace>(geometry, bins, contacts, n);
   contacts.count = counts_to_offsets<ExecSpace>(contacts.owned_offset);
   contacts.incident_count = counts_to_offsets<ExecSpace>(contacts.incident_offset);
 
@@ -275,8 +273,8 @@ void detect_contacts(const Grains<typename ExecSpace::memory_space>& grains,
   detail::reserve_entries(contacts.gap_m, contacts.count, "contact_gap");
   detail::reserve_entries(contacts.inv_mass_sum_per_kg, contacts.count, "contact_inv_mass_sum");
   detail::reserve_entries(contacts.incident, contacts.incident_count, "contact_incident");
-  detail::fill_owned_contacts<ExecSpace>(geometry, bins, alert_m, grains.inv_mass_per_kg, contacts, n);
-  detail::fill_incidence<ExecSpace>(geometry, bins, alert_m, contacts, n);
+  detail::fill_owned_contacts<ExecSpace>(geometry, bins, grains.inv_mass_per_kg, contacts, n);
+  detail::fill_incidence<ExecSpace>(geometry, bins, contacts, n);
 }
 
 }  // namespace grt

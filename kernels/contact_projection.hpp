@@ -89,7 +89,9 @@ KOKKOS_INLINE_FUNCTION double normal_velocity_mps(const Contacts<MemorySpace>& c
 }
 
 /// Copies the impulse of every contact found by key in `previous` (with `previous_impulse`), 0
-/// for the others, into `impulse`, which grows to the contact count if needed.
+/// for the others, into `impulse`, which grows to the contact count if needed. With the same
+/// grains as before, a key is looked for among its first grain's previous contacts only;
+/// otherwise in the whole previous list.
 template <class ExecSpace>
 void warm_start_impulses(const Contacts<typename ExecSpace::memory_space>& previous,
                          const ImpulseView<typename ExecSpace::memory_space>& previous_impulse,
@@ -97,12 +99,17 @@ void warm_start_impulses(const Contacts<typename ExecSpace::memory_space>& previ
                          ImpulseView<typename ExecSpace::memory_space>& impulse) {
   detail::reserve_entries(impulse, contacts.count, "contact_impulse");
   auto old_key = previous.key;
+  auto old_owned = previous.owned_offset;
   auto key = contacts.key;
+  auto first = contacts.first;
   auto out = impulse;
   const int old_count = previous.count;
+  const bool same_grains = previous.owned_offset.extent(0) == contacts.owned_offset.extent(0);
   Kokkos::parallel_for(
       "grt::warm_start_impulses", Kokkos::RangePolicy<ExecSpace>(0, contacts.count), KOKKOS_LAMBDA(const int c) {
-        const int found = find_key(old_key, 0, old_count, key(c));
+        const int i = first(c);
+        const int found = same_grains ? find_key(old_key, old_owned(i), old_owned(i + 1), key(c))
+                                      : find_key(old_key, 0, old_count, key(c));
         out(c) = found >= 0 ? previous_impulse(found) : 0.0;
       });
 }

@@ -1,11 +1,12 @@
 // Contact colouring: a valid colouring (no two contacts of a colour share a grain), the
-// documented Jones–Plassmann rules reproduced by a serial reference, the CSR by colour, and
+// documented rules reproduced by a serial reference, the CSR by colour, and
 // bitwise equality between backends.
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <random>
 #include <set>
 #include <vector>
@@ -20,7 +21,7 @@ using grt::test::HostContacts;
 using grt::test::HostGrains;
 
 struct HostColouring {
-  int colour_count = 0;
+  int colour_count = 0, rounds = 0;
   std::vector<int> colour, offset, by_colour;
 };
 
@@ -32,6 +33,7 @@ HostColouring colour_on(const HostGrains& g, const grt::DetectionSettings& b, Ho
   contacts = grt::test::to_host(d.contacts);
   HostColouring h;
   h.colour_count = colouring.colour_count;
+  h.rounds = colouring.rounds;
   h.colour = grt::test::to_host_vector(colouring.colour, d.contacts.count);
   h.offset = grt::test::to_host_vector(colouring.colour_offset, colouring.colour_count + 1);
   h.by_colour = grt::test::to_host_vector(colouring.colour_contact, d.contacts.count);
@@ -52,10 +54,12 @@ std::vector<std::vector<int>> adjacency(const HostContacts& k) {
   return adjacent;
 }
 
-// The serial reference of the documented rules: rounds in which every uncoloured contact that
-// outranks its uncoloured neighbours, priority (hash(key), index), takes the smallest colour
-// its neighbours coloured in earlier rounds do not have.
-std::vector<int> reference_colours(const HostContacts& k) {
+// The serial reference of the documented rules: rounds in which every uncoloured contact
+// proposes a colour of its palette 0 .. (neighbours) that its coloured neighbours do not have,
+// the one numbered hash(hash(key) + round) modulo their number, and keeps it unless an
+// uncoloured neighbour of higher priority, (hash(key), index), proposed the same; then the
+// colours that occur are renumbered.
+std::vector<int> reference_colours(const HostContacts& k, int& rounds) {
   const auto adjacent = adjacency(k);
   const int n = int(k.key.size());
   std::vector<int> colour(n, -1);
@@ -63,24 +67,33 @@ std::vector<int> reference_colours(const HostContacts& k) {
     const auto hd = grt::colouring_hash(k.key[d]), hc = grt::colouring_hash(k.key[c]);
     return hd > hc || (hd == hc && d > c);
   };
-  for (int left = n; left > 0;) {
+  rounds = 0;
+  for (int left = n; left > 0; ++rounds) {
+    std::vector<int> proposal = colour;
+    for (int c = 0; c < n; ++c) {
+      if (colour[c] >= 0) continue;
+      std::set<int> taken;
+      for (int d : adjacent[c])
+        if (colour[d] >= 0) taken.insert(colour[d]);
+      std::vector<int> free;
+      for (int colour_index = 0; colour_index <= int(adjacent[c].size()); ++colour_index)
+        if (!taken.count(colour_index)) free.push_back(colour_index);
+      const auto pick = grt::colouring_hash(std::int64_t(grt::colouring_hash(k.key[c]) + std::uint64_t(rounds)));
+      proposal[c] = free[pick % free.size()];
+    }
     std::vector<int> next = colour;
     for (int c = 0; c < n; ++c) {
       if (colour[c] >= 0) continue;
-      bool wins = true;
-      std::set<int> taken;
-      for (int d : adjacent[c]) {
-        if (colour[d] < 0 && outranks(d, c)) wins = false;
-        if (colour[d] >= 0) taken.insert(colour[d]);
-      }
-      if (!wins) continue;
-      int free = 0;
-      while (taken.count(free)) ++free;
-      next[c] = free;
-      --left;
+      bool keeps = true;
+      for (int d : adjacent[c])
+        if (colour[d] < 0 && proposal[d] == proposal[c] && outranks(d, c)) keeps = false;
+      if (keeps) next[c] = proposal[c], --left;
     }
     colour = next;
   }
+  // The colours that occur, numbered consecutively in their order.
+  const std::set<int> used(colour.begin(), colour.end());
+  for (int& c : colour) c = int(std::distance(used.begin(), used.find(c)));
   return colour;
 }
 
@@ -88,7 +101,9 @@ template <class Space>
 void expect_valid_and_as_documented(const HostGrains& g, const grt::DetectionSettings& b) {
   HostContacts k;
   const auto h = colour_on<Space>(g, b, k);
-  EXPECT_EQ(h.colour, reference_colours(k));
+  int rounds = 0;
+  EXPECT_EQ(h.colour, reference_colours(k, rounds));
+  EXPECT_EQ(h.rounds, rounds);
   const auto adjacent = adjacency(k);
   std::size_t most_adjacent = 0;
   for (int c = 0; c < int(k.key.size()); ++c) {
@@ -133,13 +148,21 @@ TYPED_TEST(ContactColouring, AdversarialContactSets) {
   const double d = 1e-3;
   expect_valid_and_as_documented<TypeParam>({}, {0.01, 0.01, 0.1 * d});  // no contacts
 
-  HostGrains star;  // sixteen contacts share the big grain: sixteen colours
+  HostGrains star;  // sixteen contacts share the big grain: at least sixteen colours
   star.add(5e-3, 5e-3, 4 * d);
   for (int k = 0; k < 16; ++k)
     star.add(5e-3 + 2.5 * d * std::cos(2 * grt::pi * k / 16), 5e-3 + 2.5 * d * std::sin(2 * grt::pi * k / 16), d);
   HostContacts k;
-  EXPECT_EQ(colour_on<TypeParam>(star, {0.01, 0.01, 0.1 * d}, k).colour_count, 16);
+  EXPECT_GE(colour_on<TypeParam>(star, {0.01, 0.01, 0.1 * d}, k).colour_count, 16);
   expect_valid_and_as_documented<TypeParam>(star, {0.01, 0.01, 0.1 * d});
+
+  HostGrains crowded;  // eighty contacts on one grain: palettes wider than one 64-colour window
+  crowded.add(50e-3, 50e-3, 30 * d);
+  for (int k = 0; k < 80; ++k)
+    crowded.add(50e-3 + 15.5 * d * std::cos(2 * grt::pi * k / 80), 50e-3 + 15.5 * d * std::sin(2 * grt::pi * k / 80),
+                d);
+  EXPECT_GE(colour_on<TypeParam>(crowded, {0.1, 0.1, 0.1 * d}, k).colour_count, 80);
+  expect_valid_and_as_documented<TypeParam>(crowded, {0.1, 0.1, 0.1 * d});
 
   HostGrains walls_only;  // grains in the corners: wall contacts of one grain share it
   walls_only.add(0.5 * d, 0.5 * d, d), walls_only.add(10e-3 - 0.5 * d, 10e-3 - 0.5 * d, d);

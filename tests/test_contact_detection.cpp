@@ -25,7 +25,8 @@ struct ReferenceContact {
   std::int64_t key() const { return grt::contact_key(first, second); }
 };
 
-// Reference: every pair i < j and every wall, by the documented formulas, sorted by key.
+// Reference: every pair i < j and every wall, by the documented formulas (pairs tested on
+// squared distances, as documented), sorted by key.
 std::vector<ReferenceContact> reference_contacts(const HostGrains& g, const grt::DetectionSettings& s) {
   std::vector<ReferenceContact> r;
   const int n = g.size();
@@ -35,7 +36,8 @@ std::vector<ReferenceContact> reference_contacts(const HostGrains& g, const grt:
       const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j];
       const double dist = std::sqrt(dx * dx + dy * dy);
       const double gap = dist - 0.5 * (g.d[i] + g.d[j]);
-      if (gap >= s.alert_distance_m) continue;
+      const double reach = 0.5 * (g.d[i] + g.d[j]) + s.alert_distance_m;
+      if (dx * dx + dy * dy >= reach * reach) continue;
       const bool same_point = dist == 0.0;
       r.push_back({i, j, same_point ? 0.0 : dx / dist, same_point ? 1.0 : dy / dist, gap, inv_mass(i) + inv_mass(j)});
     }
