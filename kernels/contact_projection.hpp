@@ -18,16 +18,22 @@
 //     relaxation factor ω; then each grain recomputes its velocity by gathering its contacts'
 //     impulses (CSR by grain, in increasing contact index). Converges for ω < 2/k when no grain
 //     has more than k contacts (Gershgorin bound on the Delassus operator scaled by its diagonal);
+//     on dense triangular packings ω = 0.7 still converges from open gaps, but diverges once
+//     every contact is closed, where the default 0.5 converges;
 //   - coloured Gauss–Seidel (ω = 1): colour by colour (kernels/contact_colouring.hpp), the
 //     contacts of a colour in parallel; each writes the velocities of its own grains, which no
-//     other contact of the colour touches, so every grain sees its updates in colour order.
+//     other contact of the colour touches, so every grain sees its updates in colour order. The
+//     sweeps run on a copy of the contacts in colour order (ColourOrderedContacts).
 // At the end, both recompute the velocities from the impulses by the same gather, so the output
 // velocities are a fixed function of the impulses.
 //
 // Convergence: after each sweep, the relative impulse change max_c |Δλ_c| / max_c max(λ_c^old,
-// λ_c^new) (0 when all impulses stay zero). The solve stops once it is at most the tolerance, or
-// after max_iterations sweeps; it reports the sweeps used, the last change, and the largest
-// remaining violation max_c max(0, −(g_c⁺ + Δt·u_c)) in metres, with the final velocities.
+// λ_c^new) (0 when all impulses stay zero). The solve stops once it is at most the tolerance,
+// after max_iterations sweeps, or when the change is no longer finite (diverged); it reports the
+// sweeps used, the last change, and the largest remaining violation max_c max(0, −(g_c⁺ +
+// Δt·u_c)) in metres, with the final velocities. On a packing where every contact is closed
+// (hyperstatic: more contacts than degrees of freedom) the impulses are not unique, and the
+// impulse change falls far more slowly than the violation (bench/bench_contacts.cpp): read both.
 //
 // Warm start: warm_start_impulses copies the previous step's impulse of every contact whose key
 // is in the previous step's contact list (binary search over its sorted keys), 0 for new ones.
@@ -37,6 +43,7 @@
 
 #include <Kokkos_Core.hpp>
 
+#include <cmath>
 #include <string>
 
 #include "kernels/contact_colouring.hpp"
@@ -68,20 +75,32 @@ struct ProjectionReport {
 template <class MemorySpace>
 using ImpulseView = Kokkos::View<double*, MemorySpace>;
 
-/// What a solve keeps between steps: the colouring's Views (Gauss–Seidel only).
+/// The fields of the contact record that a Gauss–Seidel sweep reads, copied into colour order
+/// so that each colour is a contiguous range (in key order, a colour's contacts would be spread
+/// over the whole record, a cache line read for each), and the impulses in that order.
+template <class MemorySpace>
+struct ColourOrderedContacts {
+  Kokkos::View<int*, MemorySpace> first, second;
+  typename Contacts<MemorySpace>::Vector normal;
+  typename Contacts<MemorySpace>::Scalar gap_m, inv_mass_sum_per_kg;
+  ImpulseView<MemorySpace> impulse;
+};
+
+/// What a solve keeps between steps, so that its Views are reused (Gauss–Seidel only).
 template <class MemorySpace>
 struct ProjectionWorkspace {
   ContactColouring<MemorySpace> colouring;
+  ColourOrderedContacts<MemorySpace> ordered;
 };
 
 KOKKOS_INLINE_FUNCTION double target_gap_m(double gap_m, double overlap_recovery) {
   return gap_m >= 0.0 ? gap_m : overlap_recovery * gap_m;
 }
 
-/// u_c = n_c·(v_i − v_j), v_j = 0 for a wall.
-template <class MemorySpace, class Velocity>
-KOKKOS_INLINE_FUNCTION double normal_velocity_mps(const Contacts<MemorySpace>& contacts, const Velocity& velocity,
-                                                  int c) {
+/// u_c = n_c·(v_i − v_j), v_j = 0 for a wall; `contacts` is a Contacts or any record with its
+/// first, second and normal.
+template <class Record, class Velocity>
+KOKKOS_INLINE_FUNCTION double normal_velocity_mps(const Record& contacts, const Velocity& velocity, int c) {
   const int i = contacts.first(c), j = contacts.second(c);
   double vx = velocity(i, 0), vy = velocity(i, 1);
   if (!is_wall(j)) vx -= velocity(j, 0), vy -= velocity(j, 1);
@@ -152,10 +171,11 @@ struct SweepChange {
   double relative() const { return largest_impulse > 0.0 ? largest_change / largest_impulse : 0.0; }
 };
 
-/// The projected update of contact c from the current velocities, relaxed by ω.
-template <class MemorySpace, class Velocity>
-KOKKOS_INLINE_FUNCTION double projected_impulse(const Contacts<MemorySpace>& contacts, const Velocity& velocity,
-                                                double impulse, int c, double inv_dt, double recovery, double omega) {
+/// The projected update of contact c from the current velocities, relaxed by ω; `contacts` is
+/// a Contacts or a ColourOrderedContacts.
+template <class Record, class Velocity>
+KOKKOS_INLINE_FUNCTION double projected_impulse(const Record& contacts, const Velocity& velocity, double impulse, int c,
+                                                double inv_dt, double recovery, double omega) {
   const double residual_mps =
       target_gap_m(contacts.gap_m(c), recovery) * inv_dt + normal_velocity_mps(contacts, velocity, c);
   return max_of(0.0, impulse - omega * residual_mps / double(contacts.inv_mass_sum_per_kg(c)));
@@ -182,24 +202,56 @@ SweepChange jacobi_sweep(const Contacts<Mem>& contacts, const typename Grains<Me
   return change;
 }
 
+/// Copies the contacts into colour order with their impulses (into: true), or the impulses back
+/// into key order (into: false); each is a permutation, without conflicting writes.
 template <class ExecSpace, class Mem>
-SweepChange gauss_seidel_colour(const Contacts<Mem>& contacts, const ContactColouring<Mem>& colouring, int colour,
-                                const typename Grains<Mem>::Scalar& inv_mass, const ImpulseView<Mem>& impulse,
+void colour_order(const Contacts<Mem>& contacts, const ContactColouring<Mem>& colouring,
+                  ColourOrderedContacts<Mem>& ordered, const ImpulseView<Mem>& impulse, bool into) {
+  const int count = contacts.count;
+  if (into) {
+    reserve_entries(ordered.first, count, "ordered_first");
+    reserve_entries(ordered.second, count, "ordered_second");
+    reserve_entries(ordered.normal, count, "ordered_normal");
+    reserve_entries(ordered.gap_m, count, "ordered_gap");
+    reserve_entries(ordered.inv_mass_sum_per_kg, count, "ordered_inv_mass_sum");
+    reserve_entries(ordered.impulse, count, "ordered_impulse");
+  }
+  auto by_colour = colouring.colour_contact;
+  auto k = contacts;
+  auto o = ordered;
+  Kokkos::parallel_for(
+      "grt::project_contacts::colour_order", Kokkos::RangePolicy<ExecSpace>(0, count), KOKKOS_LAMBDA(const int p) {
+        const int c = by_colour(p);
+        if (!into) {
+          impulse(c) = o.impulse(p);
+          return;
+        }
+        o.first(p) = k.first(c);
+        o.second(p) = k.second(c);
+        o.normal(p, 0) = k.normal(c, 0);
+        o.normal(p, 1) = k.normal(c, 1);
+        o.gap_m(p) = k.gap_m(c);
+        o.inv_mass_sum_per_kg(p) = k.inv_mass_sum_per_kg(c);
+        o.impulse(p) = impulse(c);
+      });
+}
+
+template <class ExecSpace, class Mem>
+SweepChange gauss_seidel_colour(const ColourOrderedContacts<Mem>& contacts, int begin, int end,
+                                const typename Grains<Mem>::Scalar& inv_mass,
                                 const typename Grains<Mem>::Vector& velocity, const ProjectionSettings& settings) {
   const double inv_dt = 1.0 / settings.dt_s, recovery = settings.overlap_recovery;
-  auto by_colour = colouring.colour_contact;
+  auto impulse = contacts.impulse;
   SweepChange change;
   Kokkos::parallel_reduce(
-      std::string("grt::project_contacts::gauss_seidel"),
-      Kokkos::RangePolicy<ExecSpace>(colouring.colour_offset_host(colour), colouring.colour_offset_host(colour + 1)),
+      std::string("grt::project_contacts::gauss_seidel"), Kokkos::RangePolicy<ExecSpace>(begin, end),
       KOKKOS_LAMBDA(const int p, double& largest_change, double& largest_impulse) {
-        const int c = by_colour(p);
-        const double old = impulse(c);
-        const double updated = projected_impulse(contacts, velocity, old, c, inv_dt, recovery, 1.0);
-        impulse(c) = updated;
-        const double dx = (updated - old) * double(contacts.normal(c, 0));
-        const double dy = (updated - old) * double(contacts.normal(c, 1));
-        const int i = contacts.first(c), j = contacts.second(c);
+        const double old = impulse(p);
+        const double updated = projected_impulse(contacts, velocity, old, p, inv_dt, recovery, 1.0);
+        impulse(p) = updated;
+        const double dx = (updated - old) * double(contacts.normal(p, 0));
+        const double dy = (updated - old) * double(contacts.normal(p, 1));
+        const int i = contacts.first(p), j = contacts.second(p);
         velocity(i, 0) += Real(double(inv_mass(i)) * dx);
         velocity(i, 1) += Real(double(inv_mass(i)) * dy);
         if (!is_wall(j)) {
@@ -214,12 +266,13 @@ SweepChange gauss_seidel_colour(const Contacts<Mem>& contacts, const ContactColo
 }
 
 template <class ExecSpace, class Mem>
-SweepChange gauss_seidel_sweep(const Contacts<Mem>& contacts, const ContactColouring<Mem>& colouring,
-                               const typename Grains<Mem>::Scalar& inv_mass, const ImpulseView<Mem>& impulse,
+SweepChange gauss_seidel_sweep(const ProjectionWorkspace<Mem>& workspace, const typename Grains<Mem>::Scalar& inv_mass,
                                const typename Grains<Mem>::Vector& velocity, const ProjectionSettings& settings) {
+  const auto& offset = workspace.colouring.colour_offset_host;
   SweepChange change;
-  for (int k = 0; k < colouring.colour_count; ++k)
-    change.include(gauss_seidel_colour<ExecSpace>(contacts, colouring, k, inv_mass, impulse, velocity, settings));
+  for (int k = 0; k < workspace.colouring.colour_count; ++k)
+    change.include(
+        gauss_seidel_colour<ExecSpace>(workspace.ordered, offset(k), offset(k + 1), inv_mass, velocity, settings));
   return change;
 }
 
@@ -253,22 +306,28 @@ ProjectionReport project_contacts(const Contacts<typename ExecSpace::memory_spac
                                   const ProjectionSettings& settings,
                                   ProjectionWorkspace<typename ExecSpace::memory_space>& workspace) {
   const bool gauss_seidel = settings.scheme == ProjectionScheme::coloured_gauss_seidel;
-  if (gauss_seidel) colour_contacts<ExecSpace>(contacts, workspace.colouring);
+  if (gauss_seidel) {
+    colour_contacts<ExecSpace>(contacts, workspace.colouring);
+    detail::colour_order<ExecSpace>(contacts, workspace.colouring, workspace.ordered, impulse_Ns, true);
+  }
   apply_impulses<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns, velocity_mps);
 
   ProjectionReport report;
   report.converged = contacts.count == 0;
   while (!report.converged && report.iterations < settings.max_iterations) {
     const detail::SweepChange change =
-        gauss_seidel ? detail::gauss_seidel_sweep<ExecSpace>(contacts, workspace.colouring, inv_mass_per_kg, impulse_Ns,
-                                                             velocity_mps, settings)
+        gauss_seidel ? detail::gauss_seidel_sweep<ExecSpace>(workspace, inv_mass_per_kg, velocity_mps, settings)
                      : detail::jacobi_sweep<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns,
                                                        velocity_mps, settings);
     ++report.iterations;
     report.relative_impulse_change = change.relative();
     report.converged = report.relative_impulse_change <= settings.relative_tolerance;
+    if (!std::isfinite(report.relative_impulse_change)) break;  // diverged (Jacobi with too large ω)
   }
-  if (gauss_seidel) apply_impulses<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns, velocity_mps);
+  if (gauss_seidel) {
+    detail::colour_order<ExecSpace>(contacts, workspace.colouring, workspace.ordered, impulse_Ns, false);
+    apply_impulses<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns, velocity_mps);
+  }
   report.max_gap_violation_m = detail::max_gap_violation_m<ExecSpace>(contacts, velocity_mps, settings);
   return report;
 }

@@ -393,6 +393,18 @@ TYPED_TEST(ContactProjection, NoContactsLeavesTheFreeVelocities) {
   }
 }
 
+TYPED_TEST(ContactProjection, DivergingJacobiStopsAndSaysSo) {
+  // ω = 1.9 is far beyond what a dense pile allows (about 0.75: bench/bench_contacts.cpp).
+  grt::DetectionSettings b;
+  const auto g = hexagonal_pile(10, 6, 1e-6, b);
+  auto p = settings(ProjectionScheme::jacobi, 1e-8, 100000);
+  p.jacobi_relaxation = 1.9;
+  const auto s = solve<TypeParam>(g, b, p);
+  EXPECT_FALSE(s.report.converged);
+  EXPECT_LT(s.report.iterations, p.max_iterations);
+  EXPECT_FALSE(std::isfinite(s.report.relative_impulse_change));
+}
+
 TYPED_TEST(ContactProjection, JacobiAndGaussSeidelReachTheSameSolution) {
   // On the column the impulses are unique (one contact per grain below it); compare them.
   const auto g = column(8);
