@@ -5,6 +5,7 @@
 #include <Kokkos_Core.hpp>
 
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "kernels/cell_binning.hpp"
@@ -29,6 +30,18 @@ struct HostGrains {
     return m;
   }
 };
+
+/// n grains uniformly in a width × height box (overlaps allowed), diameters d0·[0.8, 1.2], and
+/// velocity components uniform in [−max_speed, max_speed].
+inline HostGrains random_grains(int n, double width_m, double height_m, double d0_m, unsigned seed,
+                                double max_speed_mps = 0.0) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> ux(0.0, width_m), uy(0.0, height_m), ud(0.8 * d0_m, 1.2 * d0_m),
+      uv(-max_speed_mps, max_speed_mps);
+  HostGrains g;
+  for (int i = 0; i < n; ++i) g.add(ux(rng), uy(rng), ud(rng), uv(rng), uv(rng));
+  return g;
+}
 
 template <class Space>
 grt::Grains<typename Space::memory_space> to_device(const HostGrains& h) {

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
-#include <random>
 #include <set>
 #include <vector>
 
@@ -19,6 +18,7 @@ namespace {
 
 using grt::test::HostContacts;
 using grt::test::HostGrains;
+using grt::test::random_grains;
 
 struct HostColouring {
   int colour_count = 0, rounds = 0;
@@ -123,14 +123,6 @@ void expect_valid_and_as_documented(const HostGrains& g, const grt::DetectionSet
       }
     }
   }
-}
-
-HostGrains random_grains(int n, double width, double height, double d0, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> ux(0.0, width), uy(0.0, height), ud(0.8 * d0, 1.2 * d0);
-  HostGrains g;
-  for (int i = 0; i < n; ++i) g.add(ux(rng), uy(rng), ud(rng));
-  return g;
 }
 
 }  // namespace

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <random>
 #include <vector>
 
 #include "backends.hpp"
@@ -18,6 +17,7 @@ namespace {
 
 using grt::test::HostContacts;
 using grt::test::HostGrains;
+using grt::test::random_grains;
 
 struct ReferenceContact {
   int first, second;
@@ -93,13 +93,6 @@ void expect_matches_reference(const HostGrains& g, const grt::DetectionSettings&
 }
 
 // Random positions, overlaps allowed, diameters d0·[0.8, 1.2].
-HostGrains random_grains(int n, double width, double height, double d0, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> ux(0.0, width), uy(0.0, height), ud(0.8 * d0, 1.2 * d0);
-  HostGrains g;
-  for (int i = 0; i < n; ++i) g.add(ux(rng), uy(rng), ud(rng));
-  return g;
-}
 
 grt::DetectionSettings box(double width, double height, double alert) {
   return {width, height, alert};

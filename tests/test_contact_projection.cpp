@@ -299,13 +299,9 @@ TYPED_TEST(ContactProjection, HexagonalPileSettlesWithoutOverlapOrEnergyGain) {
 
 namespace {
 
-// Random grains in a box, overlapping a little, with random velocities up to 0.1 m/s.
+// Random grains of about d_m in a box, overlapping a little, velocities up to 0.1 m/s.
 HostGrains random_grains(int n, double width, double height, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> ux(0.0, width), uy(0.0, height), ud(0.8 * d_m, 1.2 * d_m), uv(-0.1, 0.1);
-  HostGrains g;
-  for (int i = 0; i < n; ++i) g.add(ux(rng), uy(rng), ud(rng), uv(rng), uv(rng));
-  return g;
+  return grt::test::random_grains(n, width, height, d_m, seed, 0.1);
 }
 
 // The serial reference: plain projected Gauss–Seidel in contact order, to a relative change of
