@@ -36,7 +36,8 @@
 // impulse change falls far more slowly than the violation (bench/bench_contacts.cpp): read both.
 //
 // Warm start: warm_start_impulses copies the previous step's impulse of every contact whose key
-// is in the previous step's contact list (binary search over its sorted keys), 0 for new ones.
+// is in the previous step's contact list, 0 for new ones (binary search over the sorted keys,
+// within the first grain's previous contacts when the grains are the same).
 //
 // Deterministic: every max is exact, every sum is a gather in a fixed order, and Gauss–Seidel's
 // updates of a grain come in colour order; no floating-point atomics.

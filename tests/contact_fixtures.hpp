@@ -16,14 +16,23 @@ namespace grt::test {
 
 inline constexpr double grain_density_kg_m3 = 1050.0;
 
+/// The value as grain data holds it: the references compute from exactly what the kernels see.
+inline double as_real(double value) {
+  return double(grt::Real(value));
+}
+
 /// Grains as host arrays; mass from the diameter as a sphere of grain_density_kg_m3.
 struct HostGrains {
   std::vector<double> x, y, d, vx, vy;
   void add(double x_m, double y_m, double d_m, double vx_mps = 0.0, double vy_mps = 0.0) {
-    x.push_back(x_m), y.push_back(y_m), d.push_back(d_m), vx.push_back(vx_mps), vy.push_back(vy_mps);
+    x.push_back(as_real(x_m)), y.push_back(as_real(y_m)), d.push_back(as_real(d_m));
+    vx.push_back(as_real(vx_mps)), vy.push_back(as_real(vy_mps));
   }
   int size() const { return int(x.size()); }
-  static double mass_kg(double d_m) { return grain_density_kg_m3 * grt::pi * d_m * d_m * d_m / 6.0; }
+  static double inv_mass_per_kg(double d_m) {
+    return as_real(1.0 / (grain_density_kg_m3 * grt::pi * d_m * d_m * d_m / 6.0));
+  }
+  static double mass_kg(double d_m) { return 1.0 / inv_mass_per_kg(d_m); }
   double largest_diameter() const {
     double m = 0.0;
     for (double di : d) m = di > m ? di : m;
@@ -56,7 +65,7 @@ grt::Grains<typename Space::memory_space> to_device(const HostGrains& h) {
     vel(i, 0) = grt::Real(h.vx[i]), vel(i, 1) = grt::Real(h.vy[i]);
     dia(i) = grt::Real(h.d[i]);
     vol(i) = grt::Real(grt::pi * h.d[i] * h.d[i] * h.d[i] / 6.0);
-    inv(i) = grt::Real(1.0 / HostGrains::mass_kg(h.d[i]));
+    inv(i) = grt::Real(HostGrains::inv_mass_per_kg(h.d[i]));
   }
   Kokkos::deep_copy(g.position_m, pos);
   Kokkos::deep_copy(g.velocity_mps, vel);

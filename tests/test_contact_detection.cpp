@@ -30,7 +30,7 @@ struct ReferenceContact {
 std::vector<ReferenceContact> reference_contacts(const HostGrains& g, const grt::DetectionSettings& s) {
   std::vector<ReferenceContact> r;
   const int n = g.size();
-  auto inv_mass = [&](int i) { return 1.0 / HostGrains::mass_kg(g.d[i]); };
+  auto inv_mass = [&](int i) { return HostGrains::inv_mass_per_kg(g.d[i]); };
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {
       const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j];
