@@ -90,22 +90,24 @@ void BM_WarmStartImpulses(benchmark::State& state) {
   grt::ImpulseView<Mem> previous("previous_impulse", d.contacts.count), impulse;
   Kokkos::deep_copy(previous, 1.0);
   grt::warm_start_impulses<Space>(d.contacts, previous, d.contacts, impulse);
-  // Read: new keys, old keys and impulses; write: new impulses.
-  const double bytes = double(d.contacts.count) * (2 * sizeof(std::int64_t) + 2 * sizeof(double));
+  // Read: new keys and first grains, old offsets, the old key and impulse found; write: new
+  // impulses.
+  const double bytes = double(d.contacts.count) * (2 * sizeof(std::int64_t) + sizeof(int) + 2 * sizeof(double)) +
+                       double(d.packing.grains.size() + 1) * sizeof(int);
   grt::bench::run_kernel(state, bytes,
                          [&] { grt::warm_start_impulses<Space>(d.contacts, previous, d.contacts, impulse); });
   contact_counters(state, d.contacts, double(d.packing.grains.size()));
 }
 
-/// Bytes one sweep must move. Gauss–Seidel, per contact: its index in the colour list, members,
-/// normal, gap, w, impulse read and written, and per member grain its velocity read and written
-/// and its inverse mass. Jacobi, per contact: the same without the list and with velocities only
-/// read; then per grain: offsets, free velocity, inverse mass, velocity written, and per
-/// incidence: code, impulse, normal.
+/// Bytes one sweep must move. Gauss–Seidel, per contact (in colour order): members, normal, gap,
+/// w, impulse read and written, and per member grain its velocity read and written and its
+/// inverse mass. Jacobi, per contact: the same with velocities only read; then per grain:
+/// offsets, free velocity, inverse mass, velocity written, and per incidence: code, impulse,
+/// normal.
 double sweep_bytes(grt::ProjectionScheme scheme, const grt::Contacts<Mem>& contacts, double grains, double members) {
   const double record = 2 * sizeof(int) + 4 * sizeof(Real) + 2 * sizeof(double);
   if (scheme == grt::ProjectionScheme::coloured_gauss_seidel)
-    return contacts.count * (record + sizeof(int)) + members * 5 * sizeof(Real);
+    return contacts.count * record + members * 5 * sizeof(Real);
   return contacts.count * record + members * 2 * sizeof(Real) + grains * (sizeof(int) + 5 * sizeof(Real)) +
          contacts.incident_count * (sizeof(int) + sizeof(double) + 2 * sizeof(Real));
 }
