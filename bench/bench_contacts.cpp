@@ -113,11 +113,13 @@ double sweep_bytes(grt::ProjectionScheme scheme, const grt::Contacts<Mem>& conta
 }
 
 /// Variants of the sweeps: 0 = Jacobi at the default ω = 0.5, 1 = Jacobi at ω = 0.7 (the
-/// fastest that converges here: 0.8 diverges), 2 = coloured Gauss–Seidel.
+/// fastest that converges on the first step: 0.8 diverges), 2 = coloured Gauss–Seidel, 3 = the
+/// same over-relaxed (projected SOR) at ω = 1.6.
 grt::ProjectionSettings sweep_settings(int variant, int tolerance_exponent) {
   grt::ProjectionSettings s;
-  s.scheme = variant == 2 ? grt::ProjectionScheme::coloured_gauss_seidel : grt::ProjectionScheme::jacobi;
+  s.scheme = variant >= 2 ? grt::ProjectionScheme::coloured_gauss_seidel : grt::ProjectionScheme::jacobi;
   if (variant == 1) s.jacobi_relaxation = 0.7;
+  if (variant == 3) s.gauss_seidel_relaxation = 1.6;
   s.dt_s = dt_s;
   s.relative_tolerance = std::pow(10.0, -double(tolerance_exponent));
   s.max_iterations = sweep_cap;
@@ -125,7 +127,8 @@ grt::ProjectionSettings sweep_settings(int variant, int tolerance_exponent) {
 }
 
 const char* variant_name(int variant) {
-  return variant == 0 ? "jacobi_w0.5" : variant == 1 ? "jacobi_w0.7" : "gauss_seidel";
+  const char* names[] = {"jacobi_w0.5", "jacobi_w0.7", "gauss_seidel", "gauss_seidel_w1.6"};
+  return names[variant];
 }
 
 /// One step of the resting packing under gravity towards the top wall.
@@ -222,7 +225,7 @@ void BM_ContactSweepsWarmStarted(benchmark::State& state) {
 void cold_arguments(benchmark::internal::Benchmark* b) {
   for (long grains : {10000L, 100000L, 1000000L})
     for (int exponent : {4, 6, 8})
-      for (int variant : {0, 1, 2})
+      for (int variant : {0, 1, 2, 3})
         if (grains < 1000000L || exponent == 4) b->Args({variant, exponent, grains});
 }
 
@@ -230,7 +233,7 @@ void cold_arguments(benchmark::internal::Benchmark* b) {
 /// 1e4 grains only.
 void warm_arguments(benchmark::internal::Benchmark* b) {
   for (int exponent : {4, 6, 8})
-    for (int variant : {0, 1, 2}) b->Args({variant, exponent, 10000L});
+    for (int variant : {0, 1, 2, 3}) b->Args({variant, exponent, 10000L});
 }
 
 }  // namespace

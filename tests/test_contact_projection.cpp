@@ -423,6 +423,27 @@ TYPED_TEST(ContactProjection, JacobiAndGaussSeidelReachTheSameSolution) {
   EXPECT_LT(gauss_seidel.report.iterations, jacobi.report.iterations);
 }
 
+TYPED_TEST(ContactProjection, OverRelaxedGaussSeidelReachesTheSameSolutionSooner) {
+  // Projected SOR: the same unique impulses of the column, the pile's velocities at rest.
+  const auto g = column(12);
+  auto sor = settings(ProjectionScheme::coloured_gauss_seidel, 1e-13);
+  sor.gauss_seidel_relaxation = 1.6;
+  const auto plain = solve<TypeParam>(g, box(1e-3, 0.1), settings(ProjectionScheme::coloured_gauss_seidel, 1e-13));
+  const auto relaxed = solve<TypeParam>(g, box(1e-3, 0.1), sor);
+  ASSERT_TRUE(relaxed.report.converged);
+  for (std::size_t c = 0; c < plain.impulse.size(); ++c)
+    EXPECT_NEAR(relaxed.impulse[c], plain.impulse[c], 1e-9 * plain.impulse[0]);
+  EXPECT_LT(relaxed.report.iterations, plain.report.iterations);
+
+  grt::DetectionSettings b;
+  const auto pile = hexagonal_pile(10, 6, 1e-6, b);
+  sor.relative_tolerance = 1e-8;
+  const auto settled = solve<TypeParam>(pile, b, sor);
+  ASSERT_TRUE(settled.report.converged);
+  expect_solves_contact_problem(pile, settled, 1e-4 * gravity_mps2 * dt_s * dt_s,
+                                1e-6 * HostGrains::mass_kg(d_m) * gravity_mps2 * dt_s);
+}
+
 namespace {
 
 template <class Space>
