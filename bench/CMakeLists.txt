@@ -13,3 +13,4 @@ endfunction()
 
 grt_add_benchmark(grt-bench-kernels bench_triad.cpp bench_reductions.cpp)
 grt_add_benchmark(grt-bench-smoothing bench_smoothing.cpp)
+grt_add_benchmark(grt-bench-contacts bench_cell_binning.cpp bench_contacts.cpp dense_packing.cpp)

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <type_traits>
 #include <vector>
 
 #include "backends.hpp"
@@ -109,7 +110,7 @@ void expect_solves_contact_problem(const HostGrains& g, const Solution& s, doubl
     scale[j] += s.impulse[c];
   }
   for (int i = 0; i < g.size(); ++i) {
-    const double inv_mass = 1.0 / HostGrains::mass_kg(g.d[i]);
+    const double inv_mass = HostGrains::inv_mass_per_kg(g.d[i]);
     const double round_off = 1e-13 * (std::abs(g.vx[i]) + std::abs(g.vy[i]) + inv_mass * scale[i]);
     EXPECT_NEAR(s.vx[i], g.vx[i] + inv_mass * px[i], round_off) << "grain " << i;
     EXPECT_NEAR(s.vy[i], g.vy[i] + inv_mass * py[i], round_off) << "grain " << i;
@@ -131,8 +132,16 @@ HostGrains resting_on_floor() {
 
 }  // namespace
 
+// The tolerances below are stated for double grain data. With GRT_PRECISION=float, velocities
+// carry ~1e-7 relative round-off and the sweeps level off there, so these checks of convergence
+// to 1e-8 .. 1e-14 do not apply; the bitwise determinism test still runs.
 template <class Space>
-class ContactProjection : public ::testing::Test {};
+class ContactProjection : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!std::is_same_v<grt::Real, double>) GTEST_SKIP() << "the convergence tolerances need double grain data";
+  }
+};
 TYPED_TEST_SUITE(ContactProjection, grt::test::ExecutionSpaces);
 
 TYPED_TEST(ContactProjection, GrainRestingOnTheFloorIsHeldByItsWeight) {
@@ -299,13 +308,9 @@ TYPED_TEST(ContactProjection, HexagonalPileSettlesWithoutOverlapOrEnergyGain) {
 
 namespace {
 
-// Random grains in a box, overlapping a little, with random velocities up to 0.1 m/s.
+// Random grains of about d_m in a box, overlapping a little, velocities up to 0.1 m/s.
 HostGrains random_grains(int n, double width, double height, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> ux(0.0, width), uy(0.0, height), ud(0.8 * d_m, 1.2 * d_m), uv(-0.1, 0.1);
-  HostGrains g;
-  for (int i = 0; i < n; ++i) g.add(ux(rng), uy(rng), ud(rng), uv(rng), uv(rng));
-  return g;
+  return grt::test::random_grains(n, width, height, d_m, seed, 0.1);
 }
 
 // The serial reference: plain projected Gauss–Seidel in contact order, to a relative change of
@@ -325,10 +330,10 @@ void reference_velocities(const HostGrains& g, const HostContacts& k, std::vecto
       const double updated = std::max(0.0, impulse[c] - residual / k.inv_mass_sum[c]);
       const double delta = updated - impulse[c];
       impulse[c] = updated;
-      const double inv_i = 1.0 / HostGrains::mass_kg(g.d[i]);
+      const double inv_i = HostGrains::inv_mass_per_kg(g.d[i]);
       vx[i] += inv_i * delta * k.normal_x[c], vy[i] += inv_i * delta * k.normal_y[c];
       if (!grt::is_wall(j)) {
-        const double inv_j = 1.0 / HostGrains::mass_kg(g.d[j]);
+        const double inv_j = HostGrains::inv_mass_per_kg(g.d[j]);
         vx[j] -= inv_j * delta * k.normal_x[c], vy[j] -= inv_j * delta * k.normal_y[c];
       }
       change = std::max(change, std::abs(delta)), largest = std::max(largest, updated);
@@ -393,6 +398,18 @@ TYPED_TEST(ContactProjection, NoContactsLeavesTheFreeVelocities) {
   }
 }
 
+TYPED_TEST(ContactProjection, DivergingJacobiStopsAndSaysSo) {
+  // ω = 1.9 is far beyond what a dense pile allows (about 0.75: bench/bench_contacts.cpp).
+  grt::DetectionSettings b;
+  const auto g = hexagonal_pile(10, 6, 1e-6, b);
+  auto p = settings(ProjectionScheme::jacobi, 1e-8, 100000);
+  p.jacobi_relaxation = 1.9;
+  const auto s = solve<TypeParam>(g, b, p);
+  EXPECT_FALSE(s.report.converged);
+  EXPECT_LT(s.report.iterations, p.max_iterations);
+  EXPECT_FALSE(std::isfinite(s.report.relative_impulse_change));
+}
+
 TYPED_TEST(ContactProjection, JacobiAndGaussSeidelReachTheSameSolution) {
   // On the column the impulses are unique (one contact per grain below it); compare them.
   const auto g = column(8);
@@ -404,6 +421,27 @@ TYPED_TEST(ContactProjection, JacobiAndGaussSeidelReachTheSameSolution) {
     EXPECT_NEAR(jacobi.impulse[c], gauss_seidel.impulse[c], 1e-9 * gauss_seidel.impulse[0]);
   // Gauss–Seidel needs fewer sweeps than Jacobi on a chain.
   EXPECT_LT(gauss_seidel.report.iterations, jacobi.report.iterations);
+}
+
+TYPED_TEST(ContactProjection, OverRelaxedGaussSeidelReachesTheSameSolutionSooner) {
+  // Projected SOR: the same unique impulses of the column, the pile's velocities at rest.
+  const auto g = column(12);
+  auto sor = settings(ProjectionScheme::coloured_gauss_seidel, 1e-13);
+  sor.gauss_seidel_relaxation = 1.6;
+  const auto plain = solve<TypeParam>(g, box(1e-3, 0.1), settings(ProjectionScheme::coloured_gauss_seidel, 1e-13));
+  const auto relaxed = solve<TypeParam>(g, box(1e-3, 0.1), sor);
+  ASSERT_TRUE(relaxed.report.converged);
+  for (std::size_t c = 0; c < plain.impulse.size(); ++c)
+    EXPECT_NEAR(relaxed.impulse[c], plain.impulse[c], 1e-9 * plain.impulse[0]);
+  EXPECT_LT(relaxed.report.iterations, plain.report.iterations);
+
+  grt::DetectionSettings b;
+  const auto pile = hexagonal_pile(10, 6, 1e-6, b);
+  sor.relative_tolerance = 1e-8;
+  const auto settled = solve<TypeParam>(pile, b, sor);
+  ASSERT_TRUE(settled.report.converged);
+  expect_solves_contact_problem(pile, settled, 1e-4 * gravity_mps2 * dt_s * dt_s,
+                                1e-6 * HostGrains::mass_kg(d_m) * gravity_mps2 * dt_s);
 }
 
 namespace {
@@ -419,7 +457,11 @@ grt::ImpulseView<typename Space::memory_space> impulses_from(const std::vector<d
 
 }  // namespace
 
-TYPED_TEST(ContactProjection, WarmStartCopiesImpulsesByKey) {
+template <class Space>
+class ContactWarmStart : public ::testing::Test {};
+TYPED_TEST_SUITE(ContactWarmStart, grt::test::ExecutionSpaces);
+
+TYPED_TEST(ContactWarmStart, CopiesImpulsesByKey) {
   using Mem = typename TypeParam::memory_space;
   auto g = random_grains(2000, 6e-3, 6e-3, 9);
   const auto before = grt::test::detect<TypeParam>(g, box(6e-3, 6e-3));
