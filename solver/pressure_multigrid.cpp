@@ -17,22 +17,31 @@ struct CoarsestLevelSolver::Factorisation {
 CoarsestLevelSolver::CoarsestLevelSolver() = default;
 CoarsestLevelSolver::~CoarsestLevelSolver() = default;
 
-bool CoarsestLevelSolver::factorise(int nx, int ny, const double* storage, const double* face_x,
-                                    const double* face_y) {
+bool CoarsestLevelSolver::factorise(const HostOperator& op) {
+  const int nx = op.nx, ny = op.ny;
   std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(std::size_t(5) * nx * ny);
+  entries.reserve(std::size_t(9) * nx * ny);
   auto node = [nx](int j, int i) { return j * nx + i; };
+  auto fixed = [&](int j, int i) { return op.fixed.extent(0) > 0 && op.fixed(j, i) != 0; };
+  // Couples (j, i) with (jn, in) by conductance t: +t on the diagonal, −t off it unless the
+  // neighbour is fixed (its value 0 is eliminated).
+  auto couple = [&](int j, int i, int jn, int in, double t) {
+    entries.emplace_back(node(j, i), node(j, i), t);
+    if (!fixed(jn, in)) entries.emplace_back(node(j, i), node(jn, in), -t);
+  };
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
-      const double west = face_x[j * (nx + 1) + i], east = face_x[j * (nx + 1) + i + 1];
-      const double south = face_y[j * nx + i], north = face_y[(j + 1) * nx + i];
-      entries.emplace_back(node(j, i), node(j, i), storage[node(j, i)] + west + east + south + north);
-      // Every off-diagonal position is entered, zero or not, so the pattern depends only on
-      // the size and the symbolic analysis could be kept.
-      if (i > 0) entries.emplace_back(node(j, i), node(j, i - 1), -west);
-      if (i + 1 < nx) entries.emplace_back(node(j, i), node(j, i + 1), -east);
-      if (j > 0) entries.emplace_back(node(j, i), node(j - 1, i), -south);
-      if (j + 1 < ny) entries.emplace_back(node(j, i), node(j + 1, i), -north);
+      entries.emplace_back(node(j, i), node(j, i), op.storage(j, i));
+      if (fixed(j, i)) continue;
+      if (i > 0) couple(j, i, j, i - 1, op.face_x(j, i));
+      if (i + 1 < nx) couple(j, i, j, i + 1, op.face_x(j, i + 1));
+      if (j > 0) couple(j, i, j - 1, i, op.face_y(j, i));
+      if (j + 1 < ny) couple(j, i, j + 1, i, op.face_y(j + 1, i));
+      if (op.rising.extent(0) == 0) continue;
+      if (i > 0 && j > 0) couple(j, i, j - 1, i - 1, op.rising(j, i));
+      if (i + 1 < nx && j + 1 < ny) couple(j, i, j + 1, i + 1, op.rising(j + 1, i + 1));
+      if (i + 1 < nx && j > 0) couple(j, i, j - 1, i + 1, op.falling(j, i + 1));
+      if (i > 0 && j + 1 < ny) couple(j, i, j + 1, i - 1, op.falling(j + 1, i));
     }
   Eigen::SparseMatrix<double> matrix(nx * ny, nx * ny);
   matrix.setFromTriplets(entries.begin(), entries.end());
@@ -40,8 +49,7 @@ bool CoarsestLevelSolver::factorise(int nx, int ny, const double* storage, const
   factorisation_->nodes = nx * ny;
   factorisation_->ldlt.compute(matrix);
   if (factorisation_->ldlt.info() != Eigen::Success) return false;
-  const auto d = factorisation_->ldlt.vectorD();
-  return (d.array() > 0.0).all();
+  return (factorisation_->ldlt.vectorD().array() > 0.0).all();
 }
 
 void CoarsestLevelSolver::solve(const double* b, double* x) const {
@@ -55,35 +63,59 @@ Multigrid<ExecSpace>::Multigrid(MultigridSettings settings) : settings_(settings
 template <class ExecSpace>
 bool Multigrid<ExecSpace>::setup(const StencilOperator<Mem>& fine) {
   const bool same_shape = !levels_.empty() && levels_[0].op.nx == fine.nx && levels_[0].op.ny == fine.ny &&
+                          levels_[0].op.nine_point() == fine.nine_point() &&
                           levels_[0].op.has_fixed_nodes() == fine.has_fixed_nodes();
   if (!same_shape) {
     levels_.clear();
-    levels_.push_back({fine, Field(), Field(), Field("multigrid.r0", fine.ny, fine.nx)});
+    levels_.push_back({fine, Field(), Field(), Field("multigrid.r0", fine.ny, fine.nx), {}});
     while (long(levels_.back().op.nx) * levels_.back().op.ny > settings_.max_coarsest_nodes &&
            CoarseAxis::coarsens(levels_.back().op.nx) && CoarseAxis::coarsens(levels_.back().op.ny)) {
-      const auto& above = levels_.back().op;
-      const int nx = CoarseAxis::for_fine(above.nx).coarse_n, ny = CoarseAxis::for_fine(above.ny).coarse_n;
       const std::string label = "multigrid.level" + std::to_string(levels_.size());
-      levels_.push_back({StencilOperator<Mem>::allocate(nx, ny, fine.has_fixed_nodes(), label),
-                         Field(label + ".b", ny, nx), Field(label + ".x", ny, nx), Field(label + ".r", ny, nx)});
+      levels_.back().to_coarse =
+          OperatorTransfer<Mem>::allocate(levels_.back().op.nx, levels_.back().op.ny, label + ".transfer");
+      const int nx = levels_.back().to_coarse.ax.coarse_n, ny = levels_.back().to_coarse.ay.coarse_n;
+      levels_.push_back({StencilOperator<Mem>::allocate(nx, ny, true, fine.has_fixed_nodes(), label),
+                         Field(label + ".b", ny, nx),
+                         Field(label + ".x", ny, nx),
+                         Field(label + ".r", ny, nx),
+                         {}});
     }
     const auto& bottom = levels_.back().op;
     coarsest_b_ = typename Field::HostMirror("multigrid.coarsest_b", bottom.ny, bottom.nx);
     coarsest_x_ = typename Field::HostMirror("multigrid.coarsest_x", bottom.ny, bottom.nx);
   }
   levels_[0].op = fine;
-  for (std::size_t l = 1; l < levels_.size(); ++l) coarsen_operator<ExecSpace>(levels_[l - 1].op, levels_[l].op);
+  for (std::size_t l = 1; l < levels_.size(); ++l) {
+    compute_operator_transfer<ExecSpace>(levels_[l - 1].op, levels_[l - 1].to_coarse);
+    coarsen_operator<ExecSpace>(levels_[l - 1].op, levels_[l - 1].to_coarse, levels_[l].op);
+  }
   const auto& bottom = levels_.back().op;
-  const auto storage = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), bottom.storage);
-  const auto face_x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), bottom.face_x);
-  const auto face_y = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), bottom.face_y);
-  return coarsest_.factorise(bottom.nx, bottom.ny, storage.data(), face_x.data(), face_y.data());
+  auto host = [](const Field& f) { return Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), f); };
+  const CoarsestLevelSolver::HostOperator copy{bottom.nx,
+                                               bottom.ny,
+                                               host(bottom.storage),
+                                               host(bottom.face_x),
+                                               host(bottom.face_y),
+                                               host(bottom.rising),
+                                               host(bottom.falling),
+                                               Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), bottom.fixed)};
+  return coarsest_.factorise(copy);
 }
 
 template <class ExecSpace>
 void Multigrid<ExecSpace>::cycle(const Field& b, const Field& x) {
   levels_[0].b = b;
   levels_[0].x = x;
+  symmetric_ = false;
+  cycle_on(0);
+}
+
+template <class ExecSpace>
+void Multigrid<ExecSpace>::precondition(const Field& r, const Field& z) {
+  Kokkos::deep_copy(z, 0.0);
+  levels_[0].b = r;
+  levels_[0].x = z;
+  symmetric_ = true;
   cycle_on(0);
 }
 
@@ -103,14 +135,16 @@ void Multigrid<ExecSpace>::cycle_on(int level) {
   }
   Level& here = levels_[level];
   Level& below = levels_[level + 1];
-  for (int s = 0; s < settings_.pre_sweeps; ++s) red_black_sweep<ExecSpace>(here.op, here.b, here.x, Colour::red);
+  const int sweeps = level == 0 ? settings_.pre_sweeps : settings_.coarse_sweeps;
+  for (int s = 0; s < sweeps; ++s) gauss_seidel_sweep<ExecSpace>(here.op, here.b, here.x);
   compute_residual<ExecSpace>(here.op, here.b, here.x, here.r);
-  restrict_full_weighting<ExecSpace>(here.r, below.b);
+  restrict_transpose<ExecSpace>(here.to_coarse, here.r, below.b);
   zero_fixed_nodes<ExecSpace>(below.op, below.b);
   Kokkos::deep_copy(below.x, 0.0);
   for (int c = 0; c < settings_.cycle_index; ++c) cycle_on(level + 1);
-  prolongate_bilinear<ExecSpace>(below.x, here.x, true);
-  for (int s = 0; s < settings_.post_sweeps; ++s) red_black_sweep<ExecSpace>(here.op, here.b, here.x, Colour::black);
+  prolongate<ExecSpace>(here.to_coarse, below.x, here.x, true);
+  const int post = level == 0 ? settings_.post_sweeps : settings_.coarse_sweeps;
+  for (int s = 0; s < post; ++s) gauss_seidel_sweep<ExecSpace>(here.op, here.b, here.x, symmetric_);
 }
 
 #define GRT_INSTANTIATE(Space) template class Multigrid<Space>;

@@ -1,20 +1,31 @@
 #pragma once
 // Geometric multigrid for the pressure operator of kernels/stencil.hpp, on grids of any size.
 //
-// Levels: the fine operator, then coefficient-averaged coarse operators (coarsen_operator:
-// series/parallel face conductances, lumped Galerkin storage) on the n/2 + 1 grids of
-// CoarseAxis, until a level has at most max_coarsest_nodes nodes or an axis cannot shrink.
-// The coarsest level is solved exactly by a sparse Cholesky (Eigen's SimplicialLDLT) on the
-// host, factorised once per setup.
+// Levels: the fine operator, then Galerkin coarse operators A_{l+1} = P_lᵀ A_l P_l (nine
+// points) on the (n + 1)/2 grids of CoarseAxis, until a level has at most max_coarsest_nodes
+// nodes or an axis cannot shrink. P_l is operator-dependent (flux-continuous interpolation,
+// kernels/stencil_transfer.hpp): with jumps of ~10³ in the permeability, linear interpolation
+// leaves the coarse correction wrong by that factor next to every packing edge. The coarsest
+// level is solved exactly by a sparse Cholesky factorisation (Eigen's SimplicialLDLT) on the
+// host, computed once per setup.
 //
 // Cycle (index γ = 1: V, γ = 2: W), on level l with right-hand side b_l:
-//   pre_sweeps red–black Gauss–Seidel sweeps (red first);
-//   r = b_l − A_l x_l;  b_{l+1} = Pᵀ r (zero at fixed nodes);  x_{l+1} = 0;
-//   γ cycles on level l + 1;  x_l += P x_{l+1};
-//   post_sweeps sweeps in the reverse colour order (black first).
-// With pre_sweeps = post_sweeps the cycle is a symmetric positive definite preconditioner
-// (the post-smoother is the adjoint of the pre-smoother, restriction the transpose of
-// prolongation), as multigrid-preconditioned CG requires.
+//   ν Gauss–Seidel sweeps (red–black on the five-point fine level, four colours on the
+//   nine-point coarse levels), colours in increasing order;
+//   r = b_l − A_l x_l;  b_{l+1} = P_lᵀ r (zero at fixed nodes);  x_{l+1} = 0;
+//   γ cycles on level l + 1;  x_l += P_l x_{l+1};
+//   ν sweeps;
+// with ν = pre_sweeps / post_sweeps on the fine level and coarse_sweeps below it. Coarse
+// levels get more sweeps because they are cheap (a quarter of the nodes per level) and their
+// Galerkin operators smooth less well: on the paper cell 4× finer (641 × 983, six levels),
+// V(2,2) with two sweeps everywhere reduces the residual by only 0.23 per cycle, with four on
+// the coarse levels by 0.16, with an exact solve below the second level by 0.10.
+// As a stationary solver (cycle) the post-sweeps keep the colour order: reversing it would
+// repeat the last colour of one cycle at the start of the next, which does nothing, and
+// measured V(1,1) then converges like V(1,0). As a preconditioner (precondition) the
+// post-sweeps reverse the order, which makes the cycle symmetric positive definite (the
+// post-smoother is the adjoint of the pre-smoother, restriction the transpose of
+// prolongation, coarse operators Galerkin), as conjugate gradients requires.
 
 #include <Kokkos_Core.hpp>
 
@@ -22,12 +33,14 @@
 #include <vector>
 
 #include "kernels/stencil.hpp"
+#include "kernels/stencil_transfer.hpp"
 
 namespace grt {
 
 struct MultigridSettings {
-  int pre_sweeps = 2;              ///< red–black GS sweeps before the coarse-grid correction
+  int pre_sweeps = 2;              ///< Gauss–Seidel sweeps on the fine level before the coarse-grid correction
   int post_sweeps = 2;             ///< and after it
+  int coarse_sweeps = 4;           ///< sweeps before and after on every coarser level (cheap there)
   int cycle_index = 1;             ///< coarse-level cycles per cycle: 1 = V-cycle, 2 = W-cycle
   long max_coarsest_nodes = 1024;  ///< coarsen until a level has at most this many nodes
 };
@@ -37,9 +50,20 @@ class CoarsestLevelSolver {
  public:
   CoarsestLevelSolver();
   ~CoarsestLevelSolver();
-  /// Factorises the operator given by host arrays in the layout of StencilOperator.
-  /// Returns false if it is not symmetric positive definite.
-  bool factorise(int nx, int ny, const double* storage, const double* face_x, const double* face_y);
+  using HostField = Kokkos::View<double**, Kokkos::LayoutRight, Kokkos::HostSpace>;
+  using HostMask = NodeMask<Kokkos::HostSpace>;
+  /// The arrays of a StencilOperator on the host (rising/falling of extent 0: five points;
+  /// fixed of extent 0: no fixed nodes).
+  struct HostOperator {
+    int nx, ny;
+    HostField storage, face_x, face_y, rising, falling;
+    HostMask fixed;
+  };
+  /// Factorises the operator with its fixed nodes eliminated (a fixed row is its storage
+  /// alone, a coupling to a fixed node goes onto the diagonal), which is the symmetric matrix
+  /// the masked operator is on vectors vanishing at fixed nodes. Returns false if it is not
+  /// symmetric positive definite.
+  bool factorise(const HostOperator& op);
   /// x = A⁻¹ b (host arrays of nx·ny entries, row by row).
   void solve(const double* b, double* x) const;
 
@@ -63,6 +87,8 @@ class Multigrid {
 
   /// One cycle improving x towards A⁻¹ b on the fine level (x is updated in place).
   void cycle(const Field& b, const Field& x);
+  /// z = B r with B the symmetric cycle from zero: the preconditioner of MG-CG.
+  void precondition(const Field& r, const Field& z);
 
   int level_count() const { return int(levels_.size()); }
   const StencilOperator<Mem>& level_operator(int level) const { return levels_[level].op; }
@@ -72,11 +98,13 @@ class Multigrid {
   struct Level {
     StencilOperator<Mem> op;
     Field b, x, r;
+    OperatorTransfer<Mem> to_coarse;  ///< transfer to the next level (none on the coarsest)
   };
   void cycle_on(int level);
   void solve_coarsest();
 
   MultigridSettings settings_;
+  bool symmetric_ = false;  // reverse the colour order of the post-sweeps (precondition)
   std::vector<Level> levels_;
   CoarsestLevelSolver coarsest_;
   typename Field::HostMirror coarsest_b_, coarsest_x_;

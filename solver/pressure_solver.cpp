@@ -9,28 +9,39 @@ namespace grt {
 
 const char* to_string(SolverKind kind) {
   switch (kind) {
-    case SolverKind::jacobi: return "jacobi";
-    case SolverKind::gauss_seidel: return "gauss-seidel";
-    case SolverKind::multigrid: return "multigrid";
-    case SolverKind::multigrid_cg: return "multigrid-cg";
+    case SolverKind::jacobi:
+      return "jacobi";
+    case SolverKind::gauss_seidel:
+      return "gauss-seidel";
+    case SolverKind::multigrid:
+      return "multigrid";
+    case SolverKind::multigrid_cg:
+      return "multigrid-cg";
   }
   return "unknown";
 }
 
 const char* to_string(SolveStatus status) {
   switch (status) {
-    case SolveStatus::converged: return "converged";
-    case SolveStatus::iteration_limit: return "iteration limit";
-    case SolveStatus::stalled: return "stalled";
-    case SolveStatus::diverged: return "diverged";
-    case SolveStatus::breakdown: return "breakdown";
-    case SolveStatus::invalid_input: return "invalid input";
+    case SolveStatus::converged:
+      return "converged";
+    case SolveStatus::iteration_limit:
+      return "iteration limit";
+    case SolveStatus::stalled:
+      return "stalled";
+    case SolveStatus::diverged:
+      return "diverged";
+    case SolveStatus::breakdown:
+      return "breakdown";
+    case SolveStatus::invalid_input:
+      return "invalid input";
   }
   return "unknown";
 }
 
 std::optional<SolverKind> solver_kind_from_string(const std::string& name) {
-  for (const auto kind : {SolverKind::jacobi, SolverKind::gauss_seidel, SolverKind::multigrid, SolverKind::multigrid_cg})
+  for (const auto kind :
+       {SolverKind::jacobi, SolverKind::gauss_seidel, SolverKind::multigrid, SolverKind::multigrid_cg})
     if (name == to_string(kind)) return kind;
   return std::nullopt;
 }
@@ -92,10 +103,15 @@ class ConvergenceMonitor {
                       iterations_, r, tol);
         break;
       case SolveStatus::stalled:
-        std::snprintf(line, sizeof line,
-                      "%s stalled after %d iterations at relative residual %.3e (tolerance %.1e): no 1 %% decrease "
-                      "over %d checks",
-                      kind, iterations_, r, tol, settings_.stall_window);
+        if (detail.empty())
+          std::snprintf(line, sizeof line,
+                        "%s stalled after %d iterations at relative residual %.3e (tolerance %.1e): no 1 %% "
+                        "decrease over %d checks",
+                        kind, iterations_, r, tol, settings_.stall_window);
+        else
+          std::snprintf(line, sizeof line,
+                        "%s stalled after %d iterations at relative residual %.3e (tolerance %.1e): %s", kind,
+                        iterations_, r, tol, detail.c_str());
         break;
       case SolveStatus::diverged:
         std::snprintf(line, sizeof line,
@@ -144,6 +160,7 @@ double PressureLinearSolver<ExecSpace>::residual_norm(const StencilOperator<Mem>
 template <class ExecSpace>
 SolveReport PressureLinearSolver<ExecSpace>::solve(const StencilOperator<Mem>& op, const Field& b, const Field& x) {
   allocate_work(op.nx, op.ny);
+  zero_fixed_nodes<ExecSpace>(op, x);  // the masked operator is symmetric on such vectors
   const double rhs_norm = node_norm<ExecSpace>(b);
   if (rhs_norm == 0.0) {
     Kokkos::deep_copy(x, 0.0);
@@ -155,9 +172,12 @@ SolveReport PressureLinearSolver<ExecSpace>::solve(const StencilOperator<Mem>& o
   if (!std::isfinite(initial)) return monitor.finish(SolveStatus::diverged, initial);
   switch (settings_.kind) {
     case SolverKind::jacobi:
-    case SolverKind::gauss_seidel: return solve_relaxation(op, b, x, monitor);
-    case SolverKind::multigrid: return solve_multigrid(op, b, x, monitor);
-    case SolverKind::multigrid_cg: return solve_cg(op, b, x, monitor);
+    case SolverKind::gauss_seidel:
+      return solve_relaxation(op, b, x, monitor);
+    case SolverKind::multigrid:
+      return solve_multigrid(op, b, x, monitor);
+    case SolverKind::multigrid_cg:
+      return solve_cg(op, b, x, monitor);
   }
   return monitor.finish(SolveStatus::invalid_input, initial, "unknown solver kind");
 }
@@ -173,7 +193,7 @@ SolveReport PressureLinearSolver<ExecSpace>::solve_relaxation(const StencilOpera
       jacobi_sweep<ExecSpace>(op, b, current, other, settings_.jacobi_weight);
       std::swap(current, other);
     } else {
-      red_black_sweep<ExecSpace>(op, b, current);
+      gauss_seidel_sweep<ExecSpace>(op, b, current);
     }
     if (it % settings_.check_interval == 0 || it >= settings_.max_iterations)
       status = monitor.check(it, residual_norm(op, b, current, r_));
@@ -202,9 +222,8 @@ SolveReport PressureLinearSolver<ExecSpace>::solve_cg(const StencilOperator<Mem>
   if (!multigrid_.setup(op))
     return monitor.finish(SolveStatus::breakdown, residual_norm(op, b, x, r_),
                           "the coarsest multigrid operator is not positive definite");
-  auto precondition = [&] {  // z = M⁻¹ r: one cycle from zero
-    Kokkos::deep_copy(z_, 0.0);
-    multigrid_.cycle(r_, z_);
+  auto precondition = [&] {  // z = M⁻¹ r: one symmetric cycle from zero
+    multigrid_.precondition(r_, z_);
     return node_dot<ExecSpace>(r_, z_);
   };
   auto breakdown = [&](const char* what, double value) {
@@ -216,6 +235,7 @@ SolveReport PressureLinearSolver<ExecSpace>::solve_cg(const StencilOperator<Mem>
   compute_residual<ExecSpace>(op, b, x, r_);
   double rz = precondition();
   Kokkos::deep_copy(p_, z_);
+  double restarted_at = 0.0;  // true residual norm at the last restart (0: none yet)
   for (int it = 1;; ++it) {
     if (!(rz > 0.0)) return breakdown("r.Mr", rz);
     apply_operator<ExecSpace>(op, p_, q_);
@@ -230,6 +250,11 @@ SolveReport PressureLinearSolver<ExecSpace>::solve_cg(const StencilOperator<Mem>
       const double true_norm = residual_norm(op, b, x, q_);
       if (monitor.converged_at(true_norm)) return monitor.finish(SolveStatus::converged, true_norm);
       if (it >= settings_.max_iterations) return monitor.finish(SolveStatus::iteration_limit, true_norm);
+      // The recurrence keeps falling below round-off while b − A x does not: that is a stall.
+      if (restarted_at > 0.0 && true_norm > 0.99 * restarted_at)
+        return monitor.finish(SolveStatus::stalled, true_norm,
+                              "the true residual did not fall by 1 % between two restarts");
+      restarted_at = true_norm;
       compute_residual<ExecSpace>(op, b, x, r_);
       rz = precondition();
       Kokkos::deep_copy(p_, z_);

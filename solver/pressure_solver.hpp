@@ -39,11 +39,11 @@ std::optional<SolverKind> solver_kind_from_string(const std::string& name);
 struct SolverSettings {
   SolverKind kind = SolverKind::multigrid_cg;
   double relative_tolerance = 1e-8;
-  int max_iterations = 50;          ///< sweeps (Jacobi, GS), cycles (MG) or CG iterations
-  int check_interval = 1;           ///< iterations between residual checks
-  int stall_window = 10;            ///< checks without a 1 % residual decrease = stalled; 0: never
-  double divergence_factor = 1e6;   ///< residual above this × initial = diverged
-  double jacobi_weight = 1.0;       ///< ω of x ← x + ω D⁻¹ r
+  int max_iterations = 50;         ///< sweeps (Jacobi, GS), cycles (MG) or CG iterations
+  int check_interval = 1;          ///< iterations between residual checks
+  int stall_window = 10;           ///< checks without a 1 % residual decrease = stalled; 0: never
+  double divergence_factor = 1e6;  ///< residual above this × initial = diverged
+  double jacobi_weight = 1.0;      ///< ω of x ← x + ω D⁻¹ r
   MultigridSettings multigrid;
 
   /// Settings that suit `kind`: relaxation is checked every 10 sweeps and allowed many more
@@ -68,7 +68,8 @@ class PressureLinearSolver {
 
   explicit PressureLinearSolver(SolverSettings settings = {});
 
-  /// Solves A x = b; x holds the initial guess on entry and the result on return.
+  /// Solves A x = b; x holds the initial guess on entry and the result on return. b must be 0
+  /// at fixed nodes (assembly makes it so); x is set to 0 there.
   SolveReport solve(const StencilOperator<Mem>& op, const Field& b, const Field& x);
 
   const SolverSettings& settings() const { return settings_; }

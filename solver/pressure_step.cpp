@@ -9,9 +9,9 @@ SolveReport GasPressureStep<ExecSpace>::advance(const NodeGrid& grid, const GasS
                                                 const NodeFieldDouble<Mem>& overpressure_after_Pa) {
   std::string problem = check_gas_step<ExecSpace>(fields, gas_, dt_s);
   const auto& p = fields.overpressure_before_Pa;
-  if (problem.empty() && (int(p.extent(0)) != grid.ny || int(p.extent(1)) != grid.nx ||
-                          overpressure_after_Pa.extent(0) != p.extent(0) ||
-                          overpressure_after_Pa.extent(1) != p.extent(1)))
+  if (problem.empty() &&
+      (int(p.extent(0)) != grid.ny || int(p.extent(1)) != grid.nx || overpressure_after_Pa.extent(0) != p.extent(0) ||
+       overpressure_after_Pa.extent(1) != p.extent(1)))
     problem = "gas step fields do not match the node grid";
   if (problem.empty() && overpressure_after_Pa.data() == p.data())
     problem = "the new overpressure may not overwrite the old one";

@@ -88,8 +88,12 @@ void assemble_rows(const NodeGrid& grid, const GasStepFields<Mem>& fields, const
   const bool with_fixed = open.any();
   const OpenWalls walls = open;
   // Gas flux density carried by the grains, φ⁻ P⁻ u (Pa·m/s), at a node.
-  auto carried_x = KOKKOS_LAMBDA(int j, int i) { return (1.0 - rho_old(j, i)) * (p0 + p(j, i)) * ux(j, i); };
-  auto carried_y = KOKKOS_LAMBDA(int j, int i) { return (1.0 - rho_old(j, i)) * (p0 + p(j, i)) * uy(j, i); };
+  auto carried_x = KOKKOS_LAMBDA(int j, int i) {
+    return (1.0 - rho_old(j, i)) * (p0 + p(j, i)) * ux(j, i);
+  };
+  auto carried_y = KOKKOS_LAMBDA(int j, int i) {
+    return (1.0 - rho_old(j, i)) * (p0 + p(j, i)) * uy(j, i);
+  };
   Kokkos::parallel_for(
       "grt::assemble_pressure::rows", node_policy<ExecSpace>(ny, nx), KOKKOS_LAMBDA(const int j, const int i) {
         const double area_over_dt = grid.control_area_m2(i, j) / dt_s;
@@ -118,12 +122,11 @@ void assemble_pressure_system(const NodeGrid& grid, const GasStepFields<typename
                               PressureSystem<typename ExecSpace::memory_space>& system) {
   using Mem = typename ExecSpace::memory_space;
   if (system.op.nx != grid.nx || system.op.ny != grid.ny || system.op.has_fixed_nodes() != open.any()) {
-    system.op = StencilOperator<Mem>::allocate(grid.nx, grid.ny, open.any(), "pressure_operator");
+    system.op = StencilOperator<Mem>::allocate(grid.nx, grid.ny, false, open.any(), "pressure_operator");
     system.rhs = NodeFieldDouble<Mem>("pressure_rhs", grid.ny, grid.nx);
   }
   pressure_detail::assemble_faces<ExecSpace>(grid, fields, gas, system.op);
   pressure_detail::assemble_rows<ExecSpace>(grid, fields, gas, dt_s, open, system);
-  if (open.any()) eliminate_fixed_nodes<ExecSpace>(system.op);
 }
 
 namespace pressure_detail {
@@ -185,13 +188,12 @@ double gas_content(const NodeGrid& grid, const NodeField<typename ExecSpace::mem
       });
 }
 
-#define GRT_INSTANTIATE(Space)                                                                                \
-  template void assemble_pressure_system<Space>(const NodeGrid&, const GasStepFields<Space::memory_space>&,   \
-                                                const GasParameters&, double, const OpenWalls&,               \
-                                                PressureSystem<Space::memory_space>&);                        \
-  template std::string check_gas_step<Space>(const GasStepFields<Space::memory_space>&, const GasParameters&, \
-                                             double);                                                         \
-  template double gas_content<Space>(const NodeGrid&, const NodeField<Space::memory_space>&,                  \
+#define GRT_INSTANTIATE(Space)                                                                                         \
+  template void assemble_pressure_system<Space>(const NodeGrid&, const GasStepFields<Space::memory_space>&,            \
+                                                const GasParameters&, double, const OpenWalls&,                        \
+                                                PressureSystem<Space::memory_space>&);                                 \
+  template std::string check_gas_step<Space>(const GasStepFields<Space::memory_space>&, const GasParameters&, double); \
+  template double gas_content<Space>(const NodeGrid&, const NodeField<Space::memory_space>&,                           \
                                      const NodeFieldDouble<Space::memory_space>&, double);
 GRT_FOR_EACH_EXECUTION_SPACE(GRT_INSTANTIATE)
 #undef GRT_INSTANTIATE

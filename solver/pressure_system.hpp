@@ -24,8 +24,9 @@
 // (φ⁻ − φ⁺) P₀ is formed as one product, not as a difference of two ~P₀ terms, to keep the
 // ~0.3 % overpressure accurate.
 //
-// Open walls: the nodes on a chosen wall are fixed at P = P₀ (p' = 0) by Dirichlet rows (see
-// kernels/stencil.hpp); gas then leaves or enters through them.
+// Open walls: the nodes on a chosen wall are fixed at P = P₀ (p' = 0) by Dirichlet rows (the
+// `fixed` mask of kernels/stencil.hpp, right-hand side 0); gas then leaves or enters through
+// them, and the total is no longer conserved.
 
 #include <Kokkos_Core.hpp>
 
@@ -40,9 +41,9 @@ namespace grt {
 /// Physical parameters of the gas (SI units; DESIGN.md §1–2).
 struct GasParameters {
   double viscosity_Pa_s = 1.8e-5;
-  double ambient_pressure_Pa = 101325.0;  ///< P₀
-  double grain_diameter_m = 140e-6;       ///< d in Carman–Kozeny
-  double carman_kozeny_constant = 180.0;  ///< C (Ergun: 150)
+  double ambient_pressure_Pa = 101325.0;             ///< P₀
+  double grain_diameter_m = 140e-6;                  ///< d in Carman–Kozeny
+  double carman_kozeny_constant = 180.0;             ///< C (Ergun: 150)
   double permeability_cutoff_solid_fraction = 0.25;  ///< ρ_c: κ is evaluated at max(ρ, ρ_c)
 
   /// An empty string when the parameters are usable, else what is wrong, naming the field.
@@ -98,6 +99,7 @@ std::string check_gas_step(const GasStepFields<typename ExecSpace::memory_space>
 /// Total gas content Σ_n (1 − ρ_n)(P₀ + p'_n) A_n (Pa·m²), in a fixed summation order.
 template <class ExecSpace>
 double gas_content(const NodeGrid& grid, const NodeField<typename ExecSpace::memory_space>& solid_fraction,
-                   const NodeFieldDouble<typename ExecSpace::memory_space>& overpressure_Pa, double ambient_pressure_Pa);
+                   const NodeFieldDouble<typename ExecSpace::memory_space>& overpressure_Pa,
+                   double ambient_pressure_Pa);
 
 }  // namespace grt

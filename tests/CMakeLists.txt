@@ -20,4 +20,4 @@ endfunction()
 
 grt_add_test(test_harness test_harness.cpp test_reductions.cpp)
 grt_add_test(test_kernels test_cell_binning.cpp test_node_grid.cpp)
-grt_add_test(test_pressure test_stencil.cpp)
+grt_add_test(test_pressure test_stencil.cpp test_stencil_transfer.cpp test_pressure_system.cpp test_pressure_solver.cpp)

@@ -54,33 +54,47 @@ inline HostField random_field(int nx, int ny, double lo, double hi, unsigned see
   return f;
 }
 
-/// The operator's arrays on the host (faces padded as in StencilOperator, walls zero).
+/// The operator's arrays on the host (padded as in StencilOperator, walls zero); rising and
+/// falling are empty for a five-point operator.
 struct HostOperator {
   int nx = 0, ny = 0;
-  HostField storage, face_x, face_y;
+  HostField storage, face_x, face_y, rising, falling;
   std::vector<int> fixed;  // empty: no fixed nodes
+
+  bool nine_point() const { return !rising.values.empty(); }
+  bool is_fixed(int j, int i) const { return !fixed.empty() && fixed[std::size_t(j) * nx + i] != 0; }
 };
 
-/// Random storage in [0.1, 1] and face conductances log-uniform over `decades` decades
-/// (large jumps between neighbours), zero on the walls.
-inline HostOperator random_operator(int nx, int ny, double decades, unsigned seed) {
+/// Random storage in [0.1, 1] and conductances log-uniform over `decades` decades (large jumps
+/// between neighbours), zero on the walls; with diagonal couplings if `nine_point`.
+inline HostOperator random_operator(int nx, int ny, double decades, unsigned seed, bool nine_point = false) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  HostOperator op{nx, ny, HostField(nx, ny), HostField(nx + 1, ny), HostField(nx, ny + 1), {}};
+  HostOperator op{nx, ny, HostField(nx, ny), HostField(nx + 1, ny), HostField(nx, ny + 1), {}, {}, {}};
+  auto conductance = [&] { return std::pow(10.0, decades * u(rng)); };
   for (auto& s : op.storage.values) s = 0.1 + 0.9 * u(rng);
   for (int j = 0; j < ny; ++j)
-    for (int i = 1; i < nx; ++i) op.face_x(j, i) = std::pow(10.0, decades * u(rng));
+    for (int i = 1; i < nx; ++i) op.face_x(j, i) = conductance();
   for (int j = 1; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) op.face_y(j, i) = std::pow(10.0, decades * u(rng));
+    for (int i = 0; i < nx; ++i) op.face_y(j, i) = conductance();
+  if (nine_point) {
+    op.rising = op.falling = HostField(nx + 1, ny + 1);
+    for (int j = 1; j < ny; ++j)
+      for (int i = 1; i < nx; ++i) op.rising(j, i) = 0.3 * conductance(), op.falling(j, i) = 0.3 * conductance();
+  }
   return op;
 }
 
 template <class Mem>
 StencilOperator<Mem> operator_to_device(const HostOperator& h) {
-  auto op = StencilOperator<Mem>::allocate(h.nx, h.ny, !h.fixed.empty(), "test_operator");
+  auto op = StencilOperator<Mem>::allocate(h.nx, h.ny, h.nine_point(), !h.fixed.empty(), "test_operator");
   Kokkos::deep_copy(op.storage, to_device<double, Mem>(h.storage));
   Kokkos::deep_copy(op.face_x, to_device<double, Mem>(h.face_x));
   Kokkos::deep_copy(op.face_y, to_device<double, Mem>(h.face_y));
+  if (h.nine_point()) {
+    Kokkos::deep_copy(op.rising, to_device<double, Mem>(h.rising));
+    Kokkos::deep_copy(op.falling, to_device<double, Mem>(h.falling));
+  }
   if (!h.fixed.empty()) {
     auto m = Kokkos::create_mirror_view(op.fixed);
     for (int j = 0; j < h.ny; ++j)
@@ -92,7 +106,8 @@ StencilOperator<Mem> operator_to_device(const HostOperator& h) {
 
 template <class Mem>
 HostOperator operator_to_host(const StencilOperator<Mem>& op) {
-  HostOperator h{op.nx, op.ny, to_host(op.storage), to_host(op.face_x), to_host(op.face_y), {}};
+  HostOperator h{op.nx, op.ny, to_host(op.storage), to_host(op.face_x), to_host(op.face_y), {}, {}, {}};
+  if (op.nine_point()) h.rising = to_host(op.rising), h.falling = to_host(op.falling);
   if (op.has_fixed_nodes()) {
     const auto f = to_host(op.fixed);
     for (const double v : f.values) h.fixed.push_back(int(v));
