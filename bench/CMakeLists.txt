@@ -12,3 +12,4 @@ function(grt_add_benchmark name)
 endfunction()
 
 grt_add_benchmark(grt-bench-kernels bench_triad.cpp bench_reductions.cpp)
+grt_add_benchmark(grt-bench-pressure bench_pressure.cpp)

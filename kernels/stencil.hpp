@@ -36,6 +36,7 @@
 
 #include <cstdint>
 #include <string>
+#include <type_traits>
 
 #include "kernels/kokkos_compat.hpp"
 #include "kernels/node_grid.hpp"
@@ -53,6 +54,27 @@ using NodePolicy = Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<2, Kokkos::Iter
 template <class ExecSpace>
 NodePolicy<ExecSpace> node_policy(int ny, int nx) {
   return NodePolicy<ExecSpace>({0, 0}, {ny, nx});
+}
+
+/// Runs f(j, i) for j in [j0, j1), i in [i0, i1), in parallel (f must write only its own
+/// entries). On host spaces one task per row with the row as an inner loop (contiguous,
+/// vectorisable: ~30 % faster than a two-dimensional range with Kokkos 3.4's OpenMP); on
+/// devices a two-dimensional range, coalesced along i.
+template <class ExecSpace, class F>
+void for_each_node(const char* label, int j0, int j1, int i0, int i1, const F& f) {
+  if constexpr (std::is_same_v<typename ExecSpace::memory_space, Kokkos::HostSpace>) {
+    Kokkos::parallel_for(
+        label, Kokkos::RangePolicy<ExecSpace>(j0, j1), KOKKOS_LAMBDA(const int j) {
+          for (int i = i0; i < i1; ++i) f(j, i);
+        });
+  } else {
+    Kokkos::parallel_for(label, NodePolicy<ExecSpace>({j0, i0}, {j1, i1}), f);
+  }
+}
+
+template <class ExecSpace, class F>
+void for_each_node(const char* label, int ny, int nx, const F& f) {
+  for_each_node<ExecSpace>(label, 0, ny, 0, nx, f);
 }
 
 /// The symmetric operator described at the top of this file.
@@ -154,8 +176,8 @@ KOKKOS_INLINE_FUNCTION double relaxed_value(const Op& op, bool nine, bool masked
 template <class ExecSpace, class Mem>
 void apply_operator(const StencilOperator<Mem>& op, const NodeFieldDouble<Mem>& x, const NodeFieldDouble<Mem>& Ax) {
   const bool nine = op.nine_point(), masked = op.has_fixed_nodes();
-  Kokkos::parallel_for(
-      "grt::apply_operator", node_policy<ExecSpace>(op.ny, op.nx),
+  for_each_node<ExecSpace>(
+      "grt::apply_operator", op.ny, op.nx,
       KOKKOS_LAMBDA(const int j, const int i) { Ax(j, i) = stencil_detail::apply_at(op, nine, masked, x, j, i); });
 }
 
@@ -164,8 +186,8 @@ template <class ExecSpace, class Mem>
 void compute_residual(const StencilOperator<Mem>& op, const NodeFieldDouble<Mem>& b, const NodeFieldDouble<Mem>& x,
                       const NodeFieldDouble<Mem>& r) {
   const bool nine = op.nine_point(), masked = op.has_fixed_nodes();
-  Kokkos::parallel_for(
-      "grt::compute_residual", node_policy<ExecSpace>(op.ny, op.nx), KOKKOS_LAMBDA(const int j, const int i) {
+  for_each_node<ExecSpace>(
+      "grt::compute_residual", op.ny, op.nx, KOKKOS_LAMBDA(const int j, const int i) {
         r(j, i) = b(j, i) - stencil_detail::apply_at(op, nine, masked, x, j, i);
       });
 }
@@ -175,8 +197,8 @@ template <class ExecSpace, class Mem>
 void jacobi_sweep(const StencilOperator<Mem>& op, const NodeFieldDouble<Mem>& b, const NodeFieldDouble<Mem>& x_in,
                   const NodeFieldDouble<Mem>& x_out, double weight) {
   const bool nine = op.nine_point(), masked = op.has_fixed_nodes();
-  Kokkos::parallel_for(
-      "grt::jacobi_sweep", node_policy<ExecSpace>(op.ny, op.nx), KOKKOS_LAMBDA(const int j, const int i) {
+  for_each_node<ExecSpace>(
+      "grt::jacobi_sweep", op.ny, op.nx, KOKKOS_LAMBDA(const int j, const int i) {
         const double x = x_in(j, i);
         x_out(j, i) = x + weight * (stencil_detail::relaxed_value(op, nine, masked, b, x_in, j, i) - x);
       });
@@ -197,15 +219,14 @@ void gauss_seidel_colour(const StencilOperator<Mem>& op, const NodeFieldDouble<M
   const bool nine = op.nine_point(), masked = op.has_fixed_nodes();
   if (nine) {
     const int di = colour & 1, dj = colour >> 1;
-    Kokkos::parallel_for(
-        "grt::gauss_seidel_colour4", node_policy<ExecSpace>((ny + 1) / 2, (nx + 1) / 2),
-        KOKKOS_LAMBDA(const int k, const int h) {
+    for_each_node<ExecSpace>(
+        "grt::gauss_seidel_colour4", (ny + 1) / 2, (nx + 1) / 2, KOKKOS_LAMBDA(const int k, const int h) {
           const int j = 2 * k + dj, i = 2 * h + di;
           if (i < nx && j < ny) x(j, i) = stencil_detail::relaxed_value(op, true, masked, b, x, j, i);
         });
   } else {
-    Kokkos::parallel_for(
-        "grt::gauss_seidel_colour2", node_policy<ExecSpace>(ny, (nx + 1) / 2), KOKKOS_LAMBDA(const int j, const int h) {
+    for_each_node<ExecSpace>(
+        "grt::gauss_seidel_colour2", ny, (nx + 1) / 2, KOKKOS_LAMBDA(const int j, const int h) {
           const int i = 2 * h + ((j + colour) & 1);
           if (i < nx) x(j, i) = stencil_detail::relaxed_value(op, false, masked, b, x, j, i);
         });
@@ -227,8 +248,8 @@ template <class ExecSpace, class Mem>
 void zero_fixed_nodes(const StencilOperator<Mem>& op, const NodeFieldDouble<Mem>& v) {
   if (!op.has_fixed_nodes()) return;
   const auto fixed = op.fixed;
-  Kokkos::parallel_for(
-      "grt::zero_fixed_nodes", node_policy<ExecSpace>(op.ny, op.nx), KOKKOS_LAMBDA(const int j, const int i) {
+  for_each_node<ExecSpace>(
+      "grt::zero_fixed_nodes", op.ny, op.nx, KOKKOS_LAMBDA(const int j, const int i) {
         if (fixed(j, i) != 0) v(j, i) = 0.0;
       });
 }
@@ -254,8 +275,8 @@ double node_norm(const NodeFieldDouble<Mem>& a) {
 /// y = alpha·x + beta·y.
 template <class ExecSpace, class Mem>
 void node_axpby(double alpha, const NodeFieldDouble<Mem>& x, double beta, const NodeFieldDouble<Mem>& y) {
-  Kokkos::parallel_for(
-      "grt::node_axpby", node_policy<ExecSpace>(int(y.extent(0)), int(y.extent(1))),
+  for_each_node<ExecSpace>(
+      "grt::node_axpby", int(y.extent(0)), int(y.extent(1)),
       KOKKOS_LAMBDA(const int j, const int i) { y(j, i) = alpha * x(j, i) + beta * y(j, i); });
 }
 

@@ -50,7 +50,8 @@ struct CoarseAxis {
   KOKKOS_INLINE_FUNCTION double linear_upper_weight(int k) const {
     if (coarse_n < 2) return 0.0;
     const int a = fine_of(lower_of(k)), b = fine_of(upper_of(k));
-    return double(k - a) / double(b - a);
+    const double inverse_length[4] = {0.0, 1.0, 0.5, 1.0 / 3.0};  // b − a ∈ {1, 2, 3}
+    return double(k - a) * inverse_length[b - a];
   }
   /// The fine nodes interpolated from coarse node c: [support_begin, support_end].
   KOKKOS_INLINE_FUNCTION int support_begin(int c) const { return c > 0 ? fine_of(c - 1) + 1 : 0; }
@@ -75,12 +76,14 @@ KOKKOS_INLINE_FUNCTION void line_weights(double wx, double wy, double wy_l, doub
 
 }  // namespace stencil_detail
 
-/// Bilinear transfer: linear interpolation along each axis.
+/// Bilinear transfer: linear interpolation along each axis. A transfer gives the weight of
+/// parent `slot` (0..3 for (jl, il), (jl, ih), (jh, il), (jh, ih)) of fine node (j, i).
 struct BilinearTransfer {
+  static constexpr bool separable = true;  ///< weight = (weight along y) × (weight along x)
   CoarseAxis ax, ay;
-  KOKKOS_INLINE_FUNCTION void weights(int j, int i, double* w) const {
+  KOKKOS_INLINE_FUNCTION double weight(int j, int i, int slot) const {
     const double wx = ax.linear_upper_weight(i), wy = ay.linear_upper_weight(j);
-    stencil_detail::line_weights(wx, wy, wy, wy, wx, wx, w);
+    return ((slot & 1) ? wx : 1.0 - wx) * ((slot & 2) ? wy : 1.0 - wy);
   }
 };
 
@@ -98,6 +101,7 @@ struct BilinearTransfer {
 template <class MemorySpace>
 struct OperatorTransfer {
   using Weights = Kokkos::View<double** [4], Kokkos::LayoutRight, MemorySpace>;
+  static constexpr bool separable = false;
   CoarseAxis ax, ay;
   Weights parent_weights;                       ///< (ny, nx, 4): the weights of Parents::w
   NodeFieldDouble<MemorySpace> upper_x_weight;  ///< (ny, nx): line weight of the upper coarse node along x
@@ -108,9 +112,7 @@ struct OperatorTransfer {
             NodeFieldDouble<MemorySpace>(label + ".upper_x", fine_ny, fine_nx),
             NodeFieldDouble<MemorySpace>(label + ".upper_y", fine_ny, fine_nx)};
   }
-  KOKKOS_INLINE_FUNCTION void weights(int j, int i, double* w) const {
-    for (int k = 0; k < 4; ++k) w[k] = parent_weights(j, i, k);
-  }
+  KOKKOS_INLINE_FUNCTION double weight(int j, int i, int slot) const { return parent_weights(j, i, slot); }
 };
 
 namespace stencil_detail {
@@ -126,7 +128,7 @@ template <class Transfer>
 KOKKOS_INLINE_FUNCTION Parents parents(const Transfer& t, int j, int i) {
   Parents p;
   p.il = t.ax.lower_of(i), p.ih = t.ax.upper_of(i), p.jl = t.ay.lower_of(j), p.jh = t.ay.upper_of(j);
-  t.weights(j, i, p.w);
+  for (int k = 0; k < 4; ++k) p.w[k] = t.weight(j, i, k);
   return p;
 }
 
@@ -136,31 +138,63 @@ KOKKOS_INLINE_FUNCTION double weight_of(const Parents& p, int J, int I) {
          (p.jh == J ? (p.il == I ? p.w[2] : 0.0) + (p.ih == I ? p.w[3] : 0.0) : 0.0);
 }
 
-/// Σ_k P(k, (J, I)) · value(j, i) over the fine nodes of coarse node (J, I)'s support.
+/// Largest support of a coarse node along an axis: two fine intervals below, three above.
+inline constexpr int support_nodes = 5;
+
+/// Σ_k P(k, (J, I)) · value(j, i) over the fine nodes of coarse node (J, I)'s support, reading
+/// only the weight of (J, I) at each: its slot among the node's parents is 2·(high row) +
+/// (high column), found once per row and column of the support.
 template <class Transfer, class Value>
 KOKKOS_INLINE_FUNCTION double transpose_gather(const Transfer& t, int J, int I, const Value& value) {
+  const int j0 = t.ay.support_begin(J), j1 = t.ay.support_end(J), i0 = t.ax.support_begin(I), i1 = t.ax.support_end(I);
+  // Bit 0: (J, I) is the lower parent along the axis, bit 1: the upper (both on a one-node axis).
+  int rows[support_nodes], columns[support_nodes];
+  for (int j = j0; j <= j1; ++j) rows[j - j0] = (t.ay.lower_of(j) == J ? 1 : 0) | (t.ay.upper_of(j) == J ? 2 : 0);
+  for (int i = i0; i <= i1; ++i) columns[i - i0] = (t.ax.lower_of(i) == I ? 1 : 0) | (t.ax.upper_of(i) == I ? 2 : 0);
   double sum = 0.0;
-  for (int j = t.ay.support_begin(J); j <= t.ay.support_end(J); ++j)
-    for (int i = t.ax.support_begin(I); i <= t.ax.support_end(I); ++i) {
-      const double w = weight_of(parents(t, j, i), J, I);
-      if (w != 0.0) sum += w * value(j, i);
+  if constexpr (Transfer::separable) {
+    // Weight of (J, I) along each axis at each node of the support, then their products.
+    auto along = [](const CoarseAxis& axis, int k, int bits) {
+      const double upper = axis.linear_upper_weight(k);
+      return ((bits & 1) ? 1.0 - upper : 0.0) + ((bits & 2) ? upper : 0.0);
+    };
+    double wy[support_nodes], wx[support_nodes];
+    for (int j = j0; j <= j1; ++j) wy[j - j0] = along(t.ay, j, rows[j - j0]);
+    for (int i = i0; i <= i1; ++i) wx[i - i0] = along(t.ax, i, columns[i - i0]);
+    for (int j = j0; j <= j1; ++j) {
+      double row_sum = 0.0;
+      for (int i = i0; i <= i1; ++i) row_sum += wx[i - i0] * value(j, i);
+      sum += wy[j - j0] * row_sum;
     }
+    return sum;
+  }
+  for (int j = j0; j <= j1; ++j) {
+    const int row = rows[j - j0];
+    for (int i = i0; i <= i1; ++i) {
+      const int column = columns[i - i0];
+      double w = 0.0;
+      if ((row & 1) && (column & 1)) w += t.weight(j, i, 0);
+      if ((row & 1) && (column & 2)) w += t.weight(j, i, 1);
+      if ((row & 2) && (column & 1)) w += t.weight(j, i, 2);
+      if ((row & 2) && (column & 2)) w += t.weight(j, i, 3);
+      sum += w * value(j, i);
+    }
+  }
   return sum;
 }
 
-/// Flux-continuous interpolation along a line of conductances face(m) (between m−1 and m),
-/// m = a+1..b: the share of the line's resistance Σ 1/T between a and k. In product form, so
-/// that a zero conductance (infinite resistance) needs no special case; `linear` when two or
-/// more conductances are zero.
-template <class Face>
-KOKKOS_INLINE_FUNCTION double flux_upper_weight(int a, int b, int k, const Face& face, double linear) {
+/// Flux-continuous interpolation along a line of `count` (1..3) conductances t[0..count−1]
+/// from the lower coarse node (0) to the upper one (count): the share of the line's resistance
+/// Σ 1/t between the lower node and position k. In product form, so that a zero conductance
+/// (infinite resistance) needs no special case; `linear` when two or more are zero.
+KOKKOS_INLINE_FUNCTION double flux_upper_weight(const double* t, int count, int k, double linear) {
   double share = 0.0, total = 0.0;
-  for (int m = a + 1; m <= b; ++m) {
+  for (int m = 0; m < count; ++m) {
     double others = 1.0;
-    for (int n = a + 1; n <= b; ++n)
-      if (n != m) others *= face(n);
+    for (int n = 0; n < count; ++n)
+      if (n != m) others *= t[n];
     total += others;
-    if (m <= k) share += others;
+    if (m < k) share += others;
   }
   return total > 0.0 ? share / total : linear;
 }
@@ -182,46 +216,42 @@ void compute_operator_transfer(const StencilOperator<Mem>& fine, const OperatorT
   const bool nine = fine.nine_point();
   const auto wx = transfer.upper_x_weight, wy = transfer.upper_y_weight;
   // The couplings of node (j, i) towards its lower and upper neighbours along x (or y),
-  // diagonals collapsed onto the line.
+  // diagonals collapsed onto the line (positive parts; padded arrays, so no wall checks).
+  auto diagonal = KOKKOS_LAMBDA(const NodeFieldDouble<Mem>& d, int j, int i) {
+    return nine ? positive(d(j, i)) : 0.0;
+  };
   auto towards_lower_x = KOKKOS_LAMBDA(int j, int i) {
-    const auto c = stencil_detail::neighbourhood(op, nine, j, i);
-    return positive(c.west) + positive(c.south_west) + positive(c.north_west);
+    return positive(op.face_x(j, i)) + diagonal(op.rising, j, i) + diagonal(op.falling, j + 1, i);
   };
   auto towards_upper_x = KOKKOS_LAMBDA(int j, int i) {
-    const auto c = stencil_detail::neighbourhood(op, nine, j, i);
-    return positive(c.east) + positive(c.south_east) + positive(c.north_east);
+    return positive(op.face_x(j, i + 1)) + diagonal(op.rising, j + 1, i + 1) + diagonal(op.falling, j, i + 1);
   };
   auto towards_lower_y = KOKKOS_LAMBDA(int j, int i) {
-    const auto c = stencil_detail::neighbourhood(op, nine, j, i);
-    return positive(c.south) + positive(c.south_west) + positive(c.south_east);
+    return positive(op.face_y(j, i)) + diagonal(op.rising, j, i) + diagonal(op.falling, j, i + 1);
   };
   auto towards_upper_y = KOKKOS_LAMBDA(int j, int i) {
-    const auto c = stencil_detail::neighbourhood(op, nine, j, i);
-    return positive(c.north) + positive(c.north_west) + positive(c.north_east);
+    return positive(op.face_y(j + 1, i)) + diagonal(op.rising, j + 1, i + 1) + diagonal(op.falling, j + 1, i);
   };
-  Kokkos::parallel_for(
-      "grt::compute_operator_transfer::lines", node_policy<ExecSpace>(ay.fine_n, ax.fine_n),
-      KOKKOS_LAMBDA(const int j, const int i) {
-        // Line conductance m (between m−1 and m) as the interior nodes of the line see it.
+  for_each_node<ExecSpace>(
+      "grt::compute_operator_transfer::lines", ay.fine_n, ax.fine_n, KOKKOS_LAMBDA(const int j, const int i) {
+        // Line conductances between fine nodes a..b as the interior nodes of the line see them.
+        double t[3];
         const int a = ax.fine_of(ax.lower_of(i)), b = ax.fine_of(ax.upper_of(i));
-        auto along_x = [&](int m) {
-          return m == a + 1
-                     ? towards_lower_x(j, m)
-                     : (m == b ? towards_upper_x(j, m - 1) : 0.5 * (towards_upper_x(j, m - 1) + towards_lower_x(j, m)));
-        };
-        wx(j, i) = stencil_detail::flux_upper_weight(a, b, i, along_x, ax.linear_upper_weight(i));
+        for (int m = a + 1; m <= b; ++m)
+          t[m - a - 1] = m == a + 1 ? towards_lower_x(j, m)
+                                    : (m == b ? towards_upper_x(j, m - 1)
+                                              : 0.5 * (towards_upper_x(j, m - 1) + towards_lower_x(j, m)));
+        wx(j, i) = stencil_detail::flux_upper_weight(t, b - a, i - a, ax.linear_upper_weight(i));
         const int c = ay.fine_of(ay.lower_of(j)), d = ay.fine_of(ay.upper_of(j));
-        auto along_y = [&](int m) {
-          return m == c + 1
-                     ? towards_lower_y(m, i)
-                     : (m == d ? towards_upper_y(m - 1, i) : 0.5 * (towards_upper_y(m - 1, i) + towards_lower_y(m, i)));
-        };
-        wy(j, i) = stencil_detail::flux_upper_weight(c, d, j, along_y, ay.linear_upper_weight(j));
+        for (int m = c + 1; m <= d; ++m)
+          t[m - c - 1] = m == c + 1 ? towards_lower_y(m, i)
+                                    : (m == d ? towards_upper_y(m - 1, i)
+                                              : 0.5 * (towards_upper_y(m - 1, i) + towards_lower_y(m, i)));
+        wy(j, i) = stencil_detail::flux_upper_weight(t, d - c, j - c, ay.linear_upper_weight(j));
       });
   const auto w = transfer.parent_weights;
-  Kokkos::parallel_for(
-      "grt::compute_operator_transfer::nodes", node_policy<ExecSpace>(ay.fine_n, ax.fine_n),
-      KOKKOS_LAMBDA(const int j, const int i) {
+  for_each_node<ExecSpace>(
+      "grt::compute_operator_transfer::nodes", ay.fine_n, ax.fine_n, KOKKOS_LAMBDA(const int j, const int i) {
         const int il = ax.lower_of(i), ih = ax.upper_of(i), jl = ay.lower_of(j), jh = ay.upper_of(j);
         const int cl = ax.fine_of(il), ch = ax.fine_of(ih), rl = ay.fine_of(jl), rh = ay.fine_of(jh);
         double v[4];
@@ -249,9 +279,8 @@ void compute_operator_transfer(const StencilOperator<Mem>& fine, const OperatorT
 template <class ExecSpace, class Transfer, class Mem>
 void restrict_transpose(const Transfer& transfer, const NodeFieldDouble<Mem>& fine,
                         const NodeFieldDouble<Mem>& coarse) {
-  Kokkos::parallel_for(
-      "grt::restrict_transpose", node_policy<ExecSpace>(transfer.ay.coarse_n, transfer.ax.coarse_n),
-      KOKKOS_LAMBDA(const int J, const int I) {
+  for_each_node<ExecSpace>(
+      "grt::restrict_transpose", transfer.ay.coarse_n, transfer.ax.coarse_n, KOKKOS_LAMBDA(const int J, const int I) {
         coarse(J, I) = stencil_detail::transpose_gather(transfer, J, I, [&](int j, int i) { return fine(j, i); });
       });
 }
@@ -260,9 +289,8 @@ void restrict_transpose(const Transfer& transfer, const NodeFieldDouble<Mem>& fi
 template <class ExecSpace, class Transfer, class Mem>
 void prolongate(const Transfer& transfer, const NodeFieldDouble<Mem>& coarse, const NodeFieldDouble<Mem>& fine,
                 bool add) {
-  Kokkos::parallel_for(
-      "grt::prolongate", node_policy<ExecSpace>(transfer.ay.fine_n, transfer.ax.fine_n),
-      KOKKOS_LAMBDA(const int j, const int i) {
+  for_each_node<ExecSpace>(
+      "grt::prolongate", transfer.ay.fine_n, transfer.ax.fine_n, KOKKOS_LAMBDA(const int j, const int i) {
         const auto p = stencil_detail::parents(transfer, j, i);
         const double value = p.w[0] * coarse(p.jl, p.il) + p.w[1] * coarse(p.jl, p.ih) + p.w[2] * coarse(p.jh, p.il) +
                              p.w[3] * coarse(p.jh, p.ih);
@@ -329,17 +357,16 @@ void coarsen_operator(const StencilOperator<Mem>& fine, const Transfer& transfer
   const auto fixed_f = fine.fixed, fixed_c = coarse.fixed;
   const auto storage_f = fine.storage;
   const int nxc = ax.coarse_n, nyc = ay.coarse_n;
-  Kokkos::parallel_for(
-      "grt::coarsen_operator::storage", node_policy<ExecSpace>(nyc, nxc), KOKKOS_LAMBDA(const int J, const int I) {
+  for_each_node<ExecSpace>(
+      "grt::coarsen_operator::storage", nyc, nxc, KOKKOS_LAMBDA(const int J, const int I) {
         if (with_fixed) fixed_c(J, I) = fixed_f(ay.fine_of(J), ax.fine_of(I));
         coarse.storage(J, I) =
             stencil_detail::transpose_gather(transfer, J, I, [&](int j, int i) { return storage_f(j, i); });
       });
   // Cell (J, I) has corners J−1..J, I−1..I; entries outside 1..n−1 stay zero (walls).
   Kokkos::View<double** [cell_pairs], Kokkos::LayoutRight, Mem> cells("grt::coarsen_operator::cells", nyc + 1, nxc + 1);
-  Kokkos::parallel_for(
-      "grt::coarsen_operator::cells", NodePolicy<ExecSpace>({1, 1}, {nyc, nxc}),
-      KOKKOS_LAMBDA(const int J, const int I) {
+  for_each_node<ExecSpace>(
+      "grt::coarsen_operator::cells", 1, nyc, 1, nxc, KOKKOS_LAMBDA(const int J, const int I) {
         const int r0 = ay.fine_of(J - 1), r1 = ay.fine_of(J), c0 = ax.fine_of(I - 1), c1 = ax.fine_of(I);
         double phi[cell_nodes][cell_nodes][4];
         for (int y = 0; y <= r1 - r0; ++y)
@@ -374,9 +401,8 @@ void coarsen_operator(const StencilOperator<Mem>& fine, const Transfer& transfer
           }
         for (int k = 0; k < cell_pairs; ++k) cells(J, I, k) = -a[k];
       });
-  Kokkos::parallel_for(
-      "grt::coarsen_operator::couplings", node_policy<ExecSpace>(nyc + 1, nxc + 1),
-      KOKKOS_LAMBDA(const int J, const int I) {
+  for_each_node<ExecSpace>(
+      "grt::coarsen_operator::couplings", nyc + 1, nxc + 1, KOKKOS_LAMBDA(const int J, const int I) {
         const bool inner_i = I > 0 && I<nxc, inner_j = J> 0 && J < nyc;
         // The edge J, I−1..I is the top of cell (J, I) and the bottom of cell (J + 1, I).
         if (J < nyc) coarse.face_x(J, I) = inner_i ? cells(J, I, 1) + cells(J + 1, I, 0) : 0.0;

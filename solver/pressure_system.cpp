@@ -59,8 +59,8 @@ void assemble_faces(const NodeGrid& grid, const GasStepFields<Mem>& fields, cons
   auto conductivity = KOKKOS_LAMBDA(int j, int i) {
     return (p0 + p(j, i)) * carman_kozeny_permeability_m2(double(rho(j, i)), gas) / mu;
   };
-  Kokkos::parallel_for(
-      "grt::assemble_pressure::faces", node_policy<ExecSpace>(ny + 1, nx + 1), KOKKOS_LAMBDA(const int j, const int i) {
+  for_each_node<ExecSpace>(
+      "grt::assemble_pressure::faces", ny + 1, nx + 1, KOKKOS_LAMBDA(const int j, const int i) {
         if (j < ny) {
           const bool inner = i > 0 && i < nx;
           op.face_x(j, i) =
@@ -94,8 +94,8 @@ void assemble_rows(const NodeGrid& grid, const GasStepFields<Mem>& fields, const
   auto carried_y = KOKKOS_LAMBDA(int j, int i) {
     return (1.0 - rho_old(j, i)) * (p0 + p(j, i)) * uy(j, i);
   };
-  Kokkos::parallel_for(
-      "grt::assemble_pressure::rows", node_policy<ExecSpace>(ny, nx), KOKKOS_LAMBDA(const int j, const int i) {
+  for_each_node<ExecSpace>(
+      "grt::assemble_pressure::rows", ny, nx, KOKKOS_LAMBDA(const int j, const int i) {
         const double area_over_dt = grid.control_area_m2(i, j) / dt_s;
         const double phi_old = 1.0 - double(rho_old(j, i)), phi_new = 1.0 - double(rho_new(j, i));
         op.storage(j, i) = phi_new * area_over_dt;
