@@ -7,13 +7,13 @@
 //    (161 × 246 nodes for its 1e5 grains; 51 × 78 and 506 × 777 for 1e4 and 1e6). Bytes are
 //    the minimum each kernel must move once (arrays read and written, neighbours from cache).
 // 2. Solvers on the paper-like system (tests/pressure_fields.hpp, Δt = 2e-5 s, ρ_c = 0.25) of
-//    the paper grid and 2× / 4× finer, from a zero initial guess:
-//    - BM_PressureSolve/<grid>/<solver>/<tolerance>: wall time to the relative residual
-//      (multigrid setup included), with counters iterations, rel_residual, rel_error (max-norm
-//      error against a multigrid-CG solution at 1e-13) and converged. Jacobi and Gauss–Seidel
-//      get at most ~15 s; converged = 0 then says they did not get there.
-//    - BM_ConvergenceCurve/<grid>/<solver>: residual and error after growing iteration caps,
-//      printed as lines "curve <grid> <solver> <seconds> <iterations> <rel_residual> <rel_error>".
+//    the paper grid and 2× / 4× finer, from a zero initial guess to a relative residual of
+//    1e-10 (BM_Solver/<grid>/<solver>), multigrid setup included; Jacobi and Gauss–Seidel get
+//    ~20 s of sweeps at most. Printed: the residual and the error (max norm, against a
+//    multigrid-CG solution at 1e-13) versus wall time, as lines
+//      curve <grid> <solver> <seconds> <iterations> <rel_residual> <rel_error>
+//    and the time, iterations and error at 1e-6 and at 1e-10 as a line "table ...", also as
+//    the counters t_1e-06_s, it_1e-06, t_1e-10_s, it_1e-10 (−1: not reached).
 
 #include <Kokkos_Core.hpp>
 #include <Kokkos_Timer.hpp>
@@ -176,80 +176,115 @@ void BM_ProlongateOperatorDependent(benchmark::State& state) {
 // ---------------------------------------------------------------------------------------------
 // 2. Solvers
 
-struct Timed {
+/// One point of a convergence history; error < 0 where it was not computed.
+struct Sample {
   double seconds;
-  grt::SolveReport report;
+  int iterations;
+  double residual;
   double error;
 };
 
-/// One solve from x = 0 with a solver that has already run once on this system (so that its
-/// storage exists, as in a time step; its multigrid setup is redone and timed).
-Timed timed_solve(const PaperSystem& p, grt::PressureLinearSolver<Space>& solver) {
+/// A solve to a relative residual of 1e-10 from x = 0, recording time, iterations and
+/// residual at every residual check, and the error against the reference at geometrically
+/// spaced checks and at the first check below 1e-6 and below 1e-10. Time spent on the error is
+/// left out; the multigrid setup is in.
+std::vector<Sample> history(const PaperSystem& p, grt::PressureLinearSolver<Space>& solver) {
+  std::vector<Sample> samples;
   Field x("x", p.grid.ny, p.grid.nx);
-  Kokkos::fence();
   Kokkos::Timer timer;
-  const auto report = solver.solve(p.system.op, p.system.rhs, x);
+  double left_out = 0.0;
+  int next_error = 1;
+  bool below_6 = false, below_10 = false;
+  auto observe = [&](int iteration, double residual, const Field& current) {
+    Kokkos::fence();
+    const double now = timer.seconds() - left_out;
+    Kokkos::Timer pause;
+    const bool crossing = (!below_6 && residual <= 1e-6) || (!below_10 && residual <= 1e-10);
+    double error = -1.0;
+    if (crossing || iteration >= next_error) {
+      error = relative_error(current, p.reference);
+      next_error = std::max(iteration + 1, int(iteration * 1.25));
+    }
+    below_6 = below_6 || residual <= 1e-6;
+    below_10 = below_10 || residual <= 1e-10;
+    samples.push_back({now, iteration, residual, error});
+    left_out += pause.seconds();
+  };
   Kokkos::fence();
-  const double seconds = timer.seconds();
-  return {seconds, report, relative_error(x, p.reference)};
+  timer.reset();
+  solver.solve(p.system.op, p.system.rhs, x, observe);
+  return samples;
 }
 
 bool relaxation(grt::SolverKind kind) {
   return kind == grt::SolverKind::jacobi || kind == grt::SolverKind::gauss_seidel;
 }
 
-/// Settings for `kind`; relaxation is capped at ~budget_s of sweeps (timed on this system).
-grt::SolverSettings capped_settings(const PaperSystem& p, grt::SolverKind kind, double tolerance, double budget_s) {
+/// Settings for `kind` to 1e-10; relaxation is capped at ~budget_s of sweeps (timed here).
+grt::SolverSettings settings_for(const PaperSystem& p, grt::SolverKind kind, double budget_s) {
   auto s = grt::SolverSettings::defaults_for(kind);
-  s.relative_tolerance = tolerance;
+  s.relative_tolerance = 1e-10;
   if (relaxation(kind)) {
     auto probe = s;
     probe.relative_tolerance = 0.0;
     probe.max_iterations = 200;
+    probe.stall_window = 0;
     grt::PressureLinearSolver<Space> solver(probe);
-    timed_solve(p, solver);
-    const double per_sweep = timed_solve(p, solver).seconds / probe.max_iterations;
-    s.max_iterations = int(std::min(1e7, budget_s / per_sweep));
+    Field x("x", p.grid.ny, p.grid.nx);
+    Kokkos::Timer timer;
+    solver.solve(p.system.op, p.system.rhs, x);
+    Kokkos::fence();
+    s.max_iterations = int(std::min(1e7, budget_s * probe.max_iterations / timer.seconds()));
   }
   return s;
 }
 
-void BM_PressureSolve(benchmark::State& state, int refinement, grt::SolverKind kind, double tolerance) {
-  const auto& p = paper_system(paper_grid(refinement));
-  grt::PressureLinearSolver<Space> solver(capped_settings(p, kind, tolerance, 15.0));
-  if (!relaxation(kind)) timed_solve(p, solver);  // storage allocated once, as in a time step
-  Timed last{};
-  for (auto _ : state) {
-    last = timed_solve(p, solver);
-    state.SetIterationTime(last.seconds);
-  }
-  state.counters["iterations"] = last.report.iterations;
-  state.counters["rel_residual"] = last.report.relative_residual;
-  state.counters["rel_error"] = last.error;
-  state.counters["converged"] = last.report.converged() ? 1 : 0;
+/// The first sample at or below `tolerance`, or nullptr.
+const Sample* first_below(const std::vector<Sample>& samples, double tolerance) {
+  for (const auto& s : samples)
+    if (s.residual <= tolerance) return &s;
+  return nullptr;
 }
 
-void BM_ConvergenceCurve(benchmark::State& state, int refinement, grt::SolverKind kind) {
+void BM_Solver(benchmark::State& state, int refinement, grt::SolverKind kind) {
   const auto& p = paper_system(paper_grid(refinement));
-  const std::string name = grid_name(p.grid) + " " + grt::to_string(kind);
+  grt::PressureLinearSolver<Space> solver(settings_for(p, kind, 20.0));
+  std::vector<Sample> best;
   for (auto _ : state) {
-    double total = 0.0;
-    for (int cap = 1; total < (relaxation(kind) ? 30.0 : 10.0); cap = std::max(cap + 1, int(cap * 1.6))) {
-      auto s = grt::SolverSettings::defaults_for(kind);
-      s.relative_tolerance = 1e-14;
-      s.max_iterations = cap;
-      s.check_interval = 1;
-      s.stall_window = 0;
-      grt::PressureLinearSolver<Space> solver(s);
-      const auto r = timed_solve(p, solver);
-      total += r.seconds;
-      std::printf("curve %s %.6f %d %.3e %.3e\n", name.c_str(), r.seconds, r.report.iterations,
-                  r.report.relative_residual, r.error);
-      if (r.report.relative_residual < 1e-13 || cap >= 1000000) break;
+    // A shared machine: neighbours preempt us at random. Multigrid solves take ~0.1 s, so they
+    // run ten times (after one that allocates) and each point keeps its fastest time; the
+    // runs are bitwise identical, so the points match.
+    const int runs = relaxation(kind) ? 1 : 10;
+    if (!relaxation(kind)) history(p, solver);
+    for (int r = 0; r < runs; ++r) {
+      const auto samples = history(p, solver);
+      if (best.empty()) best = samples;
+      for (std::size_t k = 0; k < best.size() && k < samples.size(); ++k)
+        best[k].seconds = std::min(best[k].seconds, samples[k].seconds);
     }
-    std::fflush(stdout);
-    state.SetIterationTime(total);
+    state.SetIterationTime(best.back().seconds);
   }
+  const std::string name = grid_name(p.grid) + " " + grt::to_string(kind);
+  for (const auto& s : best)
+    if (s.error >= 0.0)
+      std::printf("curve %s %.6f %d %.3e %.3e\n", name.c_str(), s.seconds, s.iterations, s.residual, s.error);
+  std::printf("table %s", name.c_str());
+  for (const double tolerance : {1e-6, 1e-10}) {
+    const Sample* s = first_below(best, tolerance);
+    if (s)
+      std::printf(" | %.4f s %d it err %.1e", s->seconds, s->iterations, s->error);
+    else
+      std::printf(" | > %.1f s (%d it, residual %.1e)", best.back().seconds, best.back().iterations,
+                  best.back().residual);
+    char key[32];
+    std::snprintf(key, sizeof key, "t_%.0e_s", tolerance);
+    state.counters[key] = s ? s->seconds : -1.0;
+    std::snprintf(key, sizeof key, "it_%.0e", tolerance);
+    state.counters[key] = s ? s->iterations : -1.0;
+  }
+  std::printf("\n");
+  std::fflush(stdout);
+  state.counters["final_residual"] = best.back().residual;
 }
 
 const bool registered = [] {
@@ -271,27 +306,15 @@ const bool registered = [] {
         ->ReportAggregatesOnly(true)
         ->Unit(benchmark::kMicrosecond);
   using grt::SolverKind;
-  const SolverKind kinds[] = {SolverKind::jacobi, SolverKind::gauss_seidel, SolverKind::multigrid,
-                              SolverKind::multigrid_cg};
-  for (const int refinement : {1, 2, 4}) {
-    const auto g = paper_grid(refinement);
-    for (const auto kind : kinds)
-      for (const double tolerance : {1e-6, 1e-10}) {
-        char name[96];
-        std::snprintf(name, sizeof name, "BM_PressureSolve/%s/%s/%.0e", grid_name(g).c_str(), grt::to_string(kind),
-                      tolerance);
-        auto* b = benchmark::RegisterBenchmark(name, BM_PressureSolve, refinement, kind, tolerance);
-        b->UseManualTime()->Unit(benchmark::kMillisecond);
-        if (relaxation(kind)) b->Iterations(1);
-      }
-    for (const auto kind : kinds) {
-      const std::string name = "BM_ConvergenceCurve/" + grid_name(g) + "/" + grt::to_string(kind);
-      benchmark::RegisterBenchmark(name.c_str(), BM_ConvergenceCurve, refinement, kind)
+  for (const int refinement : {1, 2, 4})
+    for (const auto kind :
+         {SolverKind::jacobi, SolverKind::gauss_seidel, SolverKind::multigrid, SolverKind::multigrid_cg}) {
+      const std::string name = "BM_Solver/" + grid_name(paper_grid(refinement)) + "/" + grt::to_string(kind);
+      benchmark::RegisterBenchmark(name.c_str(), BM_Solver, refinement, kind)
           ->UseManualTime()
           ->Unit(benchmark::kMillisecond)
           ->Iterations(1);
     }
-  }
   return true;
 }();
 

@@ -158,10 +158,20 @@ double PressureLinearSolver<ExecSpace>::residual_norm(const StencilOperator<Mem>
 }
 
 template <class ExecSpace>
-SolveReport PressureLinearSolver<ExecSpace>::solve(const StencilOperator<Mem>& op, const Field& b, const Field& x) {
+std::optional<SolveStatus> PressureLinearSolver<ExecSpace>::check(Monitor& monitor, int iteration, double residual_norm,
+                                                                  const Field& x) {
+  if (observe_) observe_(iteration, residual_norm / rhs_norm_, x);
+  return monitor.check(iteration, residual_norm);
+}
+
+template <class ExecSpace>
+SolveReport PressureLinearSolver<ExecSpace>::solve(const StencilOperator<Mem>& op, const Field& b, const Field& x,
+                                                   const Observer& observe) {
+  observe_ = observe;
   allocate_work(op.nx, op.ny);
   zero_fixed_nodes<ExecSpace>(op, x);  // the masked operator is symmetric on such vectors
   const double rhs_norm = node_norm<ExecSpace>(b);
+  rhs_norm_ = rhs_norm;
   if (rhs_norm == 0.0) {
     Kokkos::deep_copy(x, 0.0);
     return pressure_detail::ConvergenceMonitor(settings_, 1.0, 0.0).finish(SolveStatus::converged, 0.0);
@@ -196,7 +206,7 @@ SolveReport PressureLinearSolver<ExecSpace>::solve_relaxation(const StencilOpera
       gauss_seidel_sweep<ExecSpace>(op, b, current);
     }
     if (it % settings_.check_interval == 0 || it >= settings_.max_iterations)
-      status = monitor.check(it, residual_norm(op, b, current, r_));
+      status = check(monitor, it, residual_norm(op, b, current, r_), current);
   }
   if (current.data() != x.data()) Kokkos::deep_copy(x, current);
   return monitor.finish(*status, residual_norm(op, b, x, r_));
@@ -211,7 +221,7 @@ SolveReport PressureLinearSolver<ExecSpace>::solve_multigrid(const StencilOperat
   std::optional<SolveStatus> status;
   for (int it = 1; !status; ++it) {
     multigrid_.cycle(b, x);
-    status = monitor.check(it, residual_norm(op, b, x, r_));
+    status = check(monitor, it, residual_norm(op, b, x, r_), x);
   }
   return monitor.finish(*status, residual_norm(op, b, x, r_));
 }
@@ -244,7 +254,7 @@ SolveReport PressureLinearSolver<ExecSpace>::solve_cg(const StencilOperator<Mem>
     const double alpha = rz / pq;
     node_axpby<ExecSpace>(alpha, p_, 1.0, x);
     node_axpby<ExecSpace>(-alpha, q_, 1.0, r_);
-    auto status = monitor.check(it, node_norm<ExecSpace>(r_));
+    auto status = check(monitor, it, node_norm<ExecSpace>(r_), x);
     if (status == SolveStatus::converged) {
       // The recurrence residual drifts from b − A x by round-off; confirm, else restart from x.
       const double true_norm = residual_norm(op, b, x, q_);

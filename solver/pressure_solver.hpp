@@ -17,6 +17,7 @@
 
 #include <Kokkos_Core.hpp>
 
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -68,9 +69,13 @@ class PressureLinearSolver {
 
   explicit PressureLinearSolver(SolverSettings settings = {});
 
+  /// Called at every residual check with the iteration count, the relative residual (for CG
+  /// the recurrence's) and the current iterate: for convergence histories and logging.
+  using Observer = std::function<void(int iteration, double relative_residual, const Field& x)>;
+
   /// Solves A x = b; x holds the initial guess on entry and the result on return. b must be 0
   /// at fixed nodes (assembly makes it so); x is set to 0 there.
-  SolveReport solve(const StencilOperator<Mem>& op, const Field& b, const Field& x);
+  SolveReport solve(const StencilOperator<Mem>& op, const Field& b, const Field& x, const Observer& observe = {});
 
   const SolverSettings& settings() const { return settings_; }
   /// The hierarchy of the last multigrid or MG-CG solve.
@@ -84,8 +89,12 @@ class PressureLinearSolver {
   SolveReport solve_cg(const StencilOperator<Mem>& op, const Field& b, const Field& x, Monitor& monitor);
   /// ‖b − A x‖, with `scratch` overwritten by the residual.
   double residual_norm(const StencilOperator<Mem>& op, const Field& b, const Field& x, const Field& scratch);
+  /// Tells the observer, then applies the stopping rules.
+  std::optional<SolveStatus> check(Monitor& monitor, int iteration, double residual_norm, const Field& x);
 
   SolverSettings settings_;
+  Observer observe_;
+  double rhs_norm_ = 0.0;
   Multigrid<ExecSpace> multigrid_;
   Field r_, z_, p_, q_;  // residual and work vectors (Jacobi's second iterate is z_)
 };

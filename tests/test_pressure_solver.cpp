@@ -283,6 +283,37 @@ TYPED_TEST(PressureSolver, ZeroRightHandSideGivesZeroAndAConvergedGuessIsKept) {
   EXPECT_EQ(grt::test::max_abs(zero.x), 0.0);
 }
 
+namespace {
+
+template <class Space>
+std::vector<std::pair<int, double>> observed_checks(const grt::PressureSystem<typename Space::memory_space>& system,
+                                                    const grt::SolverSettings& settings, grt::SolveReport& report) {
+  std::vector<std::pair<int, double>> checks;
+  grt::NodeFieldDouble<typename Space::memory_space> x("x", system.op.ny, system.op.nx);
+  grt::PressureLinearSolver<Space> solver(settings);
+  report = solver.solve(system.op, system.rhs, x,
+                        [&](int iteration, double residual, const auto&) { checks.emplace_back(iteration, residual); });
+  return checks;
+}
+
+}  // namespace
+
+TYPED_TEST(PressureSolver, ObserverSeesEveryCheck) {
+  const auto system = paper_like_system<TypeParam>(paper_cell(1e-3), 7);
+  for (const auto kind : all_kinds) {
+    grt::SolveReport report;
+    const auto checks = observed_checks<TypeParam>(system, settings_for(kind, 1e-8), report);
+    ASSERT_FALSE(checks.empty());
+    const int interval = grt::SolverSettings::defaults_for(kind).check_interval;
+    for (std::size_t k = 0; k < checks.size(); ++k) EXPECT_EQ(checks[k].first, int(k + 1) * interval);
+    EXPECT_EQ(checks.back().first, report.iterations);
+    EXPECT_LE(checks.back().second, 1e-8);
+    if (kind != SolverKind::multigrid_cg) {  // CG reports its recurrence residual to the observer
+      EXPECT_EQ(checks.back().second, report.relative_residual);
+    }
+  }
+}
+
 TEST(SolverKind, NamesRoundTrip) {
   for (const auto kind : all_kinds) EXPECT_EQ(grt::solver_kind_from_string(grt::to_string(kind)), kind);
   EXPECT_FALSE(grt::solver_kind_from_string("sor").has_value());
