@@ -103,10 +103,15 @@ class ConvergenceMonitor {
                       iterations_, r, tol);
         break;
       case SolveStatus::stalled:
-        std::snprintf(line, sizeof line,
-                      "%s stalled after %d iterations at relative residual %.3e (tolerance %.1e): no 1 %% decrease "
-                      "over %d checks",
-                      kind, iterations_, r, tol, settings_.stall_window);
+        if (detail.empty())
+          std::snprintf(line, sizeof line,
+                        "%s stalled after %d iterations at relative residual %.3e (tolerance %.1e): no 1 %% "
+                        "decrease over %d checks",
+                        kind, iterations_, r, tol, settings_.stall_window);
+        else
+          std::snprintf(line, sizeof line,
+                        "%s stalled after %d iterations at relative residual %.3e (tolerance %.1e): %s", kind,
+                        iterations_, r, tol, detail.c_str());
         break;
       case SolveStatus::diverged:
         std::snprintf(line, sizeof line,
@@ -153,9 +158,20 @@ double PressureLinearSolver<ExecSpace>::residual_norm(const StencilOperator<Mem>
 }
 
 template <class ExecSpace>
-SolveReport PressureLinearSolver<ExecSpace>::solve(const StencilOperator<Mem>& op, const Field& b, const Field& x) {
+std::optional<SolveStatus> PressureLinearSolver<ExecSpace>::check(Monitor& monitor, int iteration, double residual_norm,
+                                                                  const Field& x) {
+  if (observe_) observe_(iteration, residual_norm / rhs_norm_, x);
+  return monitor.check(iteration, residual_norm);
+}
+
+template <class ExecSpace>
+SolveReport PressureLinearSolver<ExecSpace>::solve(const StencilOperator<Mem>& op, const Field& b, const Field& x,
+                                                   const Observer& observe) {
+  observe_ = observe;
   allocate_work(op.nx, op.ny);
+  zero_fixed_nodes<ExecSpace>(op, x);  // the masked operator is symmetric on such vectors
   const double rhs_norm = node_norm<ExecSpace>(b);
+  rhs_norm_ = rhs_norm;
   if (rhs_norm == 0.0) {
     Kokkos::deep_copy(x, 0.0);
     return pressure_detail::ConvergenceMonitor(settings_, 1.0, 0.0).finish(SolveStatus::converged, 0.0);
@@ -187,10 +203,10 @@ SolveReport PressureLinearSolver<ExecSpace>::solve_relaxation(const StencilOpera
       jacobi_sweep<ExecSpace>(op, b, current, other, settings_.jacobi_weight);
       std::swap(current, other);
     } else {
-      red_black_sweep<ExecSpace>(op, b, current);
+      gauss_seidel_sweep<ExecSpace>(op, b, current);
     }
     if (it % settings_.check_interval == 0 || it >= settings_.max_iterations)
-      status = monitor.check(it, residual_norm(op, b, current, r_));
+      status = check(monitor, it, residual_norm(op, b, current, r_), current);
   }
   if (current.data() != x.data()) Kokkos::deep_copy(x, current);
   return monitor.finish(*status, residual_norm(op, b, x, r_));
@@ -205,7 +221,7 @@ SolveReport PressureLinearSolver<ExecSpace>::solve_multigrid(const StencilOperat
   std::optional<SolveStatus> status;
   for (int it = 1; !status; ++it) {
     multigrid_.cycle(b, x);
-    status = monitor.check(it, residual_norm(op, b, x, r_));
+    status = check(monitor, it, residual_norm(op, b, x, r_), x);
   }
   return monitor.finish(*status, residual_norm(op, b, x, r_));
 }
@@ -216,9 +232,8 @@ SolveReport PressureLinearSolver<ExecSpace>::solve_cg(const StencilOperator<Mem>
   if (!multigrid_.setup(op))
     return monitor.finish(SolveStatus::breakdown, residual_norm(op, b, x, r_),
                           "the coarsest multigrid operator is not positive definite");
-  auto precondition = [&] {  // z = M⁻¹ r: one cycle from zero
-    Kokkos::deep_copy(z_, 0.0);
-    multigrid_.cycle(r_, z_);
+  auto precondition = [&] {  // z = M⁻¹ r: one symmetric cycle from zero
+    multigrid_.precondition(r_, z_);
     return node_dot<ExecSpace>(r_, z_);
   };
   auto breakdown = [&](const char* what, double value) {
@@ -230,6 +245,7 @@ SolveReport PressureLinearSolver<ExecSpace>::solve_cg(const StencilOperator<Mem>
   compute_residual<ExecSpace>(op, b, x, r_);
   double rz = precondition();
   Kokkos::deep_copy(p_, z_);
+  double restarted_at = 0.0;  // true residual norm at the last restart (0: none yet)
   for (int it = 1;; ++it) {
     if (!(rz > 0.0)) return breakdown("r.Mr", rz);
     apply_operator<ExecSpace>(op, p_, q_);
@@ -238,12 +254,17 @@ SolveReport PressureLinearSolver<ExecSpace>::solve_cg(const StencilOperator<Mem>
     const double alpha = rz / pq;
     node_axpby<ExecSpace>(alpha, p_, 1.0, x);
     node_axpby<ExecSpace>(-alpha, q_, 1.0, r_);
-    auto status = monitor.check(it, node_norm<ExecSpace>(r_));
+    auto status = check(monitor, it, node_norm<ExecSpace>(r_), x);
     if (status == SolveStatus::converged) {
       // The recurrence residual drifts from b − A x by round-off; confirm, else restart from x.
       const double true_norm = residual_norm(op, b, x, q_);
       if (monitor.converged_at(true_norm)) return monitor.finish(SolveStatus::converged, true_norm);
       if (it >= settings_.max_iterations) return monitor.finish(SolveStatus::iteration_limit, true_norm);
+      // The recurrence keeps falling below round-off while b − A x does not: that is a stall.
+      if (restarted_at > 0.0 && true_norm > 0.99 * restarted_at)
+        return monitor.finish(SolveStatus::stalled, true_norm,
+                              "the true residual did not fall by 1 % between two restarts");
+      restarted_at = true_norm;
       compute_residual<ExecSpace>(op, b, x, r_);
       rz = precondition();
       Kokkos::deep_copy(p_, z_);

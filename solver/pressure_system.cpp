@@ -59,8 +59,8 @@ void assemble_faces(const NodeGrid& grid, const GasStepFields<Mem>& fields, cons
   auto conductivity = KOKKOS_LAMBDA(int j, int i) {
     return (p0 + p(j, i)) * carman_kozeny_permeability_m2(double(rho(j, i)), gas) / mu;
   };
-  Kokkos::parallel_for(
-      "grt::assemble_pressure::faces", node_policy<ExecSpace>(ny + 1, nx + 1), KOKKOS_LAMBDA(const int j, const int i) {
+  for_each_node<ExecSpace>(
+      "grt::assemble_pressure::faces", ny + 1, nx + 1, KOKKOS_LAMBDA(const int j, const int i) {
         if (j < ny) {
           const bool inner = i > 0 && i < nx;
           op.face_x(j, i) =
@@ -94,8 +94,8 @@ void assemble_rows(const NodeGrid& grid, const GasStepFields<Mem>& fields, const
   auto carried_y = KOKKOS_LAMBDA(int j, int i) {
     return (1.0 - rho_old(j, i)) * (p0 + p(j, i)) * uy(j, i);
   };
-  Kokkos::parallel_for(
-      "grt::assemble_pressure::rows", node_policy<ExecSpace>(ny, nx), KOKKOS_LAMBDA(const int j, const int i) {
+  for_each_node<ExecSpace>(
+      "grt::assemble_pressure::rows", ny, nx, KOKKOS_LAMBDA(const int j, const int i) {
         const double area_over_dt = grid.control_area_m2(i, j) / dt_s;
         const double phi_old = 1.0 - double(rho_old(j, i)), phi_new = 1.0 - double(rho_new(j, i));
         op.storage(j, i) = phi_new * area_over_dt;
@@ -122,12 +122,11 @@ void assemble_pressure_system(const NodeGrid& grid, const GasStepFields<typename
                               PressureSystem<typename ExecSpace::memory_space>& system) {
   using Mem = typename ExecSpace::memory_space;
   if (system.op.nx != grid.nx || system.op.ny != grid.ny || system.op.has_fixed_nodes() != open.any()) {
-    system.op = StencilOperator<Mem>::allocate(grid.nx, grid.ny, open.any(), "pressure_operator");
+    system.op = StencilOperator<Mem>::allocate(grid.nx, grid.ny, false, open.any(), "pressure_operator");
     system.rhs = NodeFieldDouble<Mem>("pressure_rhs", grid.ny, grid.nx);
   }
   pressure_detail::assemble_faces<ExecSpace>(grid, fields, gas, system.op);
   pressure_detail::assemble_rows<ExecSpace>(grid, fields, gas, dt_s, open, system);
-  if (open.any()) eliminate_fixed_nodes<ExecSpace>(system.op);
 }
 
 namespace pressure_detail {

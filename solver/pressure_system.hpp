@@ -24,8 +24,9 @@
 // (φ⁻ − φ⁺) P₀ is formed as one product, not as a difference of two ~P₀ terms, to keep the
 // ~0.3 % overpressure accurate.
 //
-// Open walls: the nodes on a chosen wall are fixed at P = P₀ (p' = 0) by Dirichlet rows (see
-// kernels/stencil.hpp); gas then leaves or enters through them.
+// Open walls: the nodes on a chosen wall are fixed at P = P₀ (p' = 0) by Dirichlet rows (the
+// `fixed` mask of kernels/stencil.hpp, right-hand side 0); gas then leaves or enters through
+// them, and the total is no longer conserved.
 
 #include <Kokkos_Core.hpp>
 

@@ -27,7 +27,7 @@ grt_add_test(test_scene test_scene.cpp test_scene_files.cpp)
 target_compile_definitions(test_scene PRIVATE GRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 grt_add_test(test_smoothing test_smoothing.cpp)
 grt_add_test(test_contacts test_contact_detection.cpp test_contact_colouring.cpp test_contact_projection.cpp)
-grt_add_test(test_pressure test_stencil.cpp)
+grt_add_test(test_pressure test_stencil.cpp test_stencil_transfer.cpp test_pressure_system.cpp test_pressure_solver.cpp)
 
 # Output files are also checked by an independent reader (h5py); those checks skip without it.
 set(GRT_TEST_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python 3 with numpy and h5py for the output tests")
