@@ -100,10 +100,12 @@ void Id::reset() noexcept {
 File::File(const std::string& path, Mode mode) : path_(path) {
   prepare_library();
   Id fapl(check(H5Pcreate(H5P_FILE_ACCESS), "", "cannot create file access properties"), H5Pclose);
-  // A writer takes no file lock: with HDF5 1.10's locking a file open for writing cannot be
-  // opened by anyone else until it is closed, and the output must be readable while the run
-  // goes on (its writer flushes after every frame). Readers lock where the file system can.
-  check(H5Pset_file_locking(fapl.get(), mode == Mode::read_only, 1), "", "cannot set file locking");
+  // A new file's writer takes no file lock: with HDF5 1.10's locking a file open for writing
+  // cannot be opened by anyone else until it is closed, and the output must be readable while
+  // the run goes on (its writer flushes after every frame). Readers lock where the file system
+  // can, and so does a program that changes an existing file (briefly, e.g. to replace a group).
+  const bool locks = mode == Mode::read_only || mode == Mode::read_write;
+  check(H5Pset_file_locking(fapl.get(), locks, 1), "", "cannot set file locking");
   // Closing the file closes everything still open in it, so close() really releases the file.
   check(H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG), "", "cannot set close degree");
   hid_t id = H5I_INVALID_HID;
@@ -117,12 +119,16 @@ File::File(const std::string& path, Mode mode) : path_(path) {
     case Mode::read_only:
       id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.get());
       break;
+    case Mode::read_write:
+      id = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.get());
+      break;
     case Mode::create_in_memory:
       check(H5Pset_fapl_core(fapl.get(), 1 << 20, /*backing_store=*/0), "", "cannot select the memory driver");
       id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
       break;
   }
-  id_ = Id(check(id, "", mode == Mode::read_only ? "cannot open HDF5 file" : "cannot create HDF5 file"), H5Fclose);
+  const bool opens = mode == Mode::read_only || mode == Mode::read_write;
+  id_ = Id(check(id, "", opens ? "cannot open HDF5 file" : "cannot create HDF5 file"), H5Fclose);
 }
 
 void File::flush() {
@@ -161,6 +167,15 @@ void File::create_group(const std::string& name) {
   const Id lcpl = link_creation_properties(path_, name);
   Id group(check(H5Gcreate2(id(), name.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT), name, "cannot create group"),
            H5Gclose);
+}
+
+void File::remove(const std::string& name) {
+  check(H5Ldelete(id(), name.c_str(), H5P_DEFAULT), name, "cannot remove");
+}
+
+void File::move(const std::string& from, const std::string& to) {
+  const Id lcpl = link_creation_properties(path_, to);
+  check(H5Lmove(id(), from.c_str(), id(), to.c_str(), lcpl.get(), H5P_DEFAULT), from, "cannot rename to " + to);
 }
 
 std::vector<std::string> File::member_names(const std::string& group) const {

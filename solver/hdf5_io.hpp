@@ -83,6 +83,9 @@ class File {
     create_exclusive,  ///< fail if the file exists (it is then left untouched)
     create_truncate,   ///< replace an existing file
     read_only,
+    /// An existing file, to change it. Takes the file lock (where the file system has locks), so
+    /// it fails rather than change a file that another HDF5 program holds open with a lock.
+    read_write,
     /// Held in memory only (the path just names it); take its bytes with image(). The disk is
     /// then written by plain POSIX calls, so a full disk cannot leave HDF5 half-way.
     create_in_memory,
@@ -103,6 +106,11 @@ class File {
 
   bool exists(const std::string& name) const;
   void create_group(const std::string& name);
+  /// Removes the link `name` (a dataset, or a group with everything in it). HDF5 does not give
+  /// the space back: the file keeps its size (h5repack makes a compact copy).
+  void remove(const std::string& name);
+  /// Renames the link `from` to `to` (which must not exist), e.g. to put a group in place.
+  void move(const std::string& from, const std::string& to);
   /// Names of the links in a group, in increasing name order.
   std::vector<std::string> member_names(const std::string& group) const;
   Shape shape(const std::string& dataset) const;

@@ -3,9 +3,11 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <stdexcept>
 
 #include "solver/build_info.hpp"
+#include "solver/frame_analysis.hpp"
 #include "solver/hdf5_io.hpp"
 #include "solver/xdmf.hpp"
 
@@ -45,7 +47,99 @@ void describe(h5::File& file, const std::string& name, const std::string& units,
   if (!description.empty()) file.set_attribute(name, "description", description);
 }
 
+/// Throws FileError unless `file` is a grt-kokkos output file that this program can read;
+/// returns its format_version.
+int checked_format_version(const h5::File& file) {
+  if (!file.has_attribute("/", "format") || file.string_attribute("/", "format") != output_format_name)
+    file.fail("", "not a grt-kokkos output file");
+  const int version = file.attribute<std::int32_t>("/", "format_version");
+  if (version > output_format_version)
+    file.fail("", "format_version " + std::to_string(version) + " is newer than this program reads (" +
+                      std::to_string(output_format_version) + ")");
+  return version;
+}
+
+OutputGrid read_grid(const h5::File& file) {
+  OutputGrid grid;
+  grid.nx = file.attribute<std::int32_t>("/grid", "nx");
+  grid.ny = file.attribute<std::int32_t>("/grid", "ny");
+  grid.dx_m = file.attribute<double>("/grid", "dx_m");
+  grid.dy_m = file.attribute<double>("/grid", "dy_m");
+  const auto origin = file.attribute_values<double>("/grid", "origin_m");
+  if (origin.size() != 2) file.fail("/grid attribute origin_m", "expected 2 values");
+  grid.origin_x_m = origin[0];
+  grid.origin_y_m = origin[1];
+  return grid;
+}
+
+const std::string analysis_group = "/analysis";
+
 }  // namespace
+
+/// The extendible datasets one writer appends to, by absolute name, each described by the
+/// attributes units and description (docs/output-format.md, Conventions).
+class OutputDatasets {
+ public:
+  explicit OutputDatasets(h5::File& file) : file_(file) {}
+
+  template <class T>
+  void create(const std::string& name, const std::vector<std::size_t>& row_shape, const std::string& units,
+              const std::string& description) {
+    auto dataset =
+        std::make_unique<h5::ExtendibleDataset>(h5::ExtendibleDataset::create<T>(file_, name, to_shape(row_shape)));
+    describe(file_, name, units, description);
+    datasets_[name] = std::move(dataset);
+  }
+
+  bool contains(const std::string& name) const { return datasets_.count(name) > 0; }
+  std::size_t row_elements(const std::string& name) const { return std::size_t(at(name).row_elements()); }
+
+  /// Appends row_count rows from `values`, which the caller has sized.
+  template <class T>
+  void append(const std::string& name, const T* values, std::size_t row_count) {
+    h5::ExtendibleDataset& dataset = at(name);
+    if (!dataset.holds<T>()) throw FileError(file_.path() + ": " + name + ": appending values of another type");
+    dataset.append(values, row_count);
+  }
+
+  /// append() after checking that `values` fills exactly row_count rows.
+  template <class T>
+  void append_rows(const std::string& name, ArrayRef<T> values, std::size_t row_count) {
+    check_size(name, values.size, row_elements(name) * row_count);
+    append(name, values.data, row_count);
+  }
+
+  void check_size(const std::string& name, std::size_t actual, std::size_t expected) const {
+    if (actual != expected)
+      throw FileError(file_.path() + ": " + name + ": expected " + std::to_string(expected) + " values, got " +
+                      std::to_string(actual));
+  }
+
+  /// Forgets the datasets (closing them), e.g. before the file is closed.
+  void clear() { datasets_.clear(); }
+
+ private:
+  h5::ExtendibleDataset& at(const std::string& name) const {
+    const auto found = datasets_.find(name);
+    if (found == datasets_.end()) throw FileError(file_.path() + ": " + name + ": no such dataset open for appending");
+    return *found->second;
+  }
+
+  h5::File& file_;
+  std::map<std::string, std::unique_ptr<h5::ExtendibleDataset>> datasets_;
+};
+
+AnalysisRecord analysis_record(double time_s, std::int64_t step, const FrameAnalysis& analysis) {
+  AnalysisRecord record;
+  record.time_s = time_s;
+  record.step = step;
+  record.interface_height_m = analysis.interface.height_m;
+  record.interface_spectrum = analysis.interface_spectrum;
+  record.mean_k_per_m = analysis.solid_fraction_moments.mean_k_per_m;
+  record.sigma_k_per_m = analysis.solid_fraction_moments.sigma_k_per_m;
+  record.interface_peak_k_per_m = analysis.interface_moments.peak_k_per_m;
+  return record;
+}
 
 /// /stats rows not yet in the file, one vector per column.
 struct OutputFile::StatsColumns {
@@ -85,12 +179,13 @@ OutputFile::OutputFile(const std::string& path, const OutputSetup& setup)
   }
   file_ = std::make_unique<h5::File>(path_,
                                      setup.force ? h5::File::Mode::create_truncate : h5::File::Mode::create_exclusive);
+  datasets_ = std::make_unique<OutputDatasets>(*file_);
   try {
     if (setup.force) remove_file_quietly(xdmf_path_);  // it described the file just replaced
     write_header(setup);
     file_->flush();
   } catch (...) {
-    datasets_.clear();
+    datasets_.reset();
     file_.reset();
     remove_file_quietly(path_);  // ours: created above, so nothing of the user's is lost
     throw;
@@ -129,77 +224,51 @@ void OutputFile::write_header(const OutputSetup& setup) {
   file.write<Real>("/particles/diameter", setup.grain_diameter_m.data, {grain_count_});
   describe(file, "/particles/diameter", "m", "grain diameter d, (grain)");
 
+  OutputDatasets& datasets = *datasets_;
   const std::size_t nx = std::size_t(grid_.nx), ny = std::size_t(grid_.ny), n = grain_count_;
-  create_extendible<double>("/time", {}, "s", "simulated time of each frame, (frame)");
-  create_extendible<std::int64_t>("/step", {}, "1", "time step number of each frame, (frame)");
-  create_extendible<Real>("/fields/solid_fraction", {ny, nx}, "1", "solid fraction rho at the nodes, (frame, j, i)");
-  create_extendible<double>("/fields/pressure", {ny, nx}, "Pa", "absolute gas pressure P at the nodes, (frame, j, i)");
-  create_extendible<Real>("/fields/grain_velocity", {ny, nx, vector_components}, "m/s",
-                          "grain velocity field u at the nodes, (frame, j, i, component x|y)");
-  create_extendible<Real>("/particles/position", {n, vector_components}, "m",
-                          "grain centres, (frame, grain, component x|y)");
-  create_extendible<Real>("/particles/velocity", {n, vector_components}, "m/s",
-                          "grain velocities, (frame, grain, component x|y)");
+  datasets.create<double>("/time", {}, "s", "simulated time of each frame, (frame)");
+  datasets.create<std::int64_t>("/step", {}, "1", "time step number of each frame, (frame)");
+  datasets.create<Real>("/fields/solid_fraction", {ny, nx}, "1", "solid fraction rho at the nodes, (frame, j, i)");
+  datasets.create<double>("/fields/pressure", {ny, nx}, "Pa", "absolute gas pressure P at the nodes, (frame, j, i)");
+  datasets.create<Real>("/fields/grain_velocity", {ny, nx, vector_components}, "m/s",
+                        "grain velocity field u at the nodes, (frame, j, i, component x|y)");
+  datasets.create<Real>("/particles/position", {n, vector_components}, "m",
+                        "grain centres, (frame, grain, component x|y)");
+  datasets.create<Real>("/particles/velocity", {n, vector_components}, "m/s",
+                        "grain velocities, (frame, grain, component x|y)");
 
-  create_extendible<std::int64_t>("/stats/step", {}, "1", "time step number, (step)");
-  create_extendible<double>("/stats/time_s", {}, "s", "simulated time at the end of the step, (step)");
-  create_extendible<double>("/stats/dt_s", {}, "s", "time step, (step)");
-  create_extendible<std::int32_t>("/stats/contact_iterations", {}, "1", "contact sweeps, (step)");
-  create_extendible<double>("/stats/contact_residual", {}, "1",
-                            "largest relative impulse change of the last contact sweep, (step)");
-  create_extendible<std::int32_t>("/stats/pressure_iterations", {}, "1", "pressure solver iterations, (step)");
-  create_extendible<double>("/stats/pressure_residual", {}, "1", "pressure solver residual, (step)");
+  datasets.create<std::int64_t>("/stats/step", {}, "1", "time step number, (step)");
+  datasets.create<double>("/stats/time_s", {}, "s", "simulated time at the end of the step, (step)");
+  datasets.create<double>("/stats/dt_s", {}, "s", "time step, (step)");
+  datasets.create<std::int32_t>("/stats/contact_iterations", {}, "1", "contact sweeps, (step)");
+  datasets.create<double>("/stats/contact_residual", {}, "1",
+                          "largest relative impulse change of the last contact sweep, (step)");
+  datasets.create<std::int32_t>("/stats/pressure_iterations", {}, "1", "pressure solver iterations, (step)");
+  datasets.create<double>("/stats/pressure_residual", {}, "1", "pressure solver residual, (step)");
   if (phase_count_ > 0) {
-    create_extendible<double>("/stats/phase_wall_time_s", {phase_count_}, "s",
-                              "wall time of each phase of the step, (step, phase); phases in attribute 'phases'");
+    datasets.create<double>("/stats/phase_wall_time_s", {phase_count_}, "s",
+                            "wall time of each phase of the step, (step, phase); phases in attribute 'phases'");
     file.set_attribute("/stats/phase_wall_time_s", "phases", setup.phase_names);
   }
 }
 
-template <class T>
-void OutputFile::create_extendible(const std::string& name, const std::vector<std::size_t>& row_shape,
-                                   const std::string& units, const std::string& description) {
-  auto dataset =
-      std::make_unique<h5::ExtendibleDataset>(h5::ExtendibleDataset::create<T>(*file_, name, to_shape(row_shape)));
-  describe(*file_, name, units, description);
-  datasets_[name] = std::move(dataset);
-}
-
-template <class T>
-void OutputFile::append_to(const std::string& name, const T* values, std::size_t row_count) {
-  h5::ExtendibleDataset& dataset = *datasets_.at(name);
-  if (!dataset.holds<T>()) throw FileError(path_ + ": " + name + ": appending values of another type");
-  dataset.append(values, row_count);
-}
-
-template <class T>
-void OutputFile::append_rows(const std::string& name, ArrayRef<T> values, std::size_t row_count) {
-  check_size(name, values.size, std::size_t(datasets_.at(name)->row_elements()) * row_count);
-  append_to(name, values.data, row_count);
-}
-
-void OutputFile::check_size(const std::string& name, std::size_t actual, std::size_t expected) const {
-  if (actual != expected)
-    throw FileError(path_ + ": " + name + ": expected " + std::to_string(expected) + " values, got " +
-                    std::to_string(actual));
-}
-
 void OutputFile::append_frame(const OutputFrame& frame) {
   const std::size_t nodes = grid_.node_count(), vectors = vector_components;
-  check_size("/fields/solid_fraction", frame.solid_fraction.size, nodes);
-  check_size("/fields/pressure", frame.pressure_pa.size, nodes);
-  check_size("/fields/grain_velocity", frame.grain_velocity_mps.size, nodes * vectors);
-  check_size("/particles/position", frame.position_m.size, grain_count_ * vectors);
-  check_size("/particles/velocity", frame.velocity_mps.size, grain_count_ * vectors);
+  OutputDatasets& datasets = *datasets_;
+  datasets.check_size("/fields/solid_fraction", frame.solid_fraction.size, nodes);
+  datasets.check_size("/fields/pressure", frame.pressure_pa.size, nodes);
+  datasets.check_size("/fields/grain_velocity", frame.grain_velocity_mps.size, nodes * vectors);
+  datasets.check_size("/particles/position", frame.position_m.size, grain_count_ * vectors);
+  datasets.check_size("/particles/velocity", frame.velocity_mps.size, grain_count_ * vectors);
 
-  append_to("/fields/solid_fraction", frame.solid_fraction.data, 1);
-  append_to("/fields/pressure", frame.pressure_pa.data, 1);
-  append_to("/fields/grain_velocity", frame.grain_velocity_mps.data, 1);
-  append_to("/particles/position", frame.position_m.data, 1);
-  append_to("/particles/velocity", frame.velocity_mps.data, 1);
+  datasets.append("/fields/solid_fraction", frame.solid_fraction.data, 1);
+  datasets.append("/fields/pressure", frame.pressure_pa.data, 1);
+  datasets.append("/fields/grain_velocity", frame.grain_velocity_mps.data, 1);
+  datasets.append("/particles/position", frame.position_m.data, 1);
+  datasets.append("/particles/velocity", frame.velocity_mps.data, 1);
   // /time last: a reader counts a frame as complete once its time is there.
-  append_to("/step", &frame.step, 1);
-  append_to("/time", &frame.time_s, 1);
+  datasets.append("/step", &frame.step, 1);
+  datasets.append("/time", &frame.time_s, 1);
   times_s_.push_back(frame.time_s);
   flush();
   if (write_xdmf_) write_xdmf();
@@ -229,62 +298,39 @@ void OutputFile::write_pending_stats() {
   StatsColumns& rows = *pending_stats_;
   const std::size_t count = rows.rows();
   if (count == 0) return;
-  append_to("/stats/step", rows.step.data(), count);
-  append_to("/stats/time_s", rows.time_s.data(), count);
-  append_to("/stats/dt_s", rows.dt_s.data(), count);
-  append_to("/stats/contact_iterations", rows.contact_iterations.data(), count);
-  append_to("/stats/contact_residual", rows.contact_residual.data(), count);
-  append_to("/stats/pressure_iterations", rows.pressure_iterations.data(), count);
-  append_to("/stats/pressure_residual", rows.pressure_residual.data(), count);
-  if (phase_count_ > 0) append_to("/stats/phase_wall_time_s", rows.phase_wall_time_s.data(), count);
+  OutputDatasets& datasets = *datasets_;
+  datasets.append("/stats/step", rows.step.data(), count);
+  datasets.append("/stats/time_s", rows.time_s.data(), count);
+  datasets.append("/stats/dt_s", rows.dt_s.data(), count);
+  datasets.append("/stats/contact_iterations", rows.contact_iterations.data(), count);
+  datasets.append("/stats/contact_residual", rows.contact_residual.data(), count);
+  datasets.append("/stats/pressure_iterations", rows.pressure_iterations.data(), count);
+  datasets.append("/stats/pressure_residual", rows.pressure_residual.data(), count);
+  if (phase_count_ > 0) datasets.append("/stats/phase_wall_time_s", rows.phase_wall_time_s.data(), count);
   rows.clear();
 }
 
-void OutputFile::write_analysis_wave_numbers(ArrayRef<double> k_per_m) {
-  file_->write<double>("/analysis/k_per_m", k_per_m.data, {k_per_m.size});
-  describe(*file_, "/analysis/k_per_m", "1/m", "wave number k = 1/wavelength of each spectrum column, (k)");
+void OutputFile::start_analysis(ArrayRef<double> k_per_m, double interface_threshold) {
+  if (analysis_) throw FileError(path_ + ": " + analysis_group + ": already started");
+  analysis_ =
+      std::make_unique<AnalysisWriter>(*file_, analysis_group, std::size_t(grid_.nx), k_per_m, interface_threshold);
   flush();
 }
 
 void OutputFile::append_analysis(const AnalysisRecord& record) {
-  const std::string prefix = "/analysis/";
-  check_size(prefix + "interface_height_m", record.interface_height_m.size, std::size_t(grid_.nx));
-  if (!datasets_.count(prefix + "time_s")) {
-    const std::string k_per_m = prefix + "k_per_m";  // spectrum rows have one value per wave number
-    const std::size_t nk = file_->exists(k_per_m) ? file_->shape(k_per_m).at(0) : record.interface_spectrum.size;
-    create_extendible<double>(prefix + "time_s", {}, "s", "simulated time of each analysed frame, (frame)");
-    create_extendible<std::int64_t>(prefix + "step", {}, "1", "time step of each analysed frame, (frame)");
-    create_extendible<double>(prefix + "interface_height_m", {std::size_t(grid_.nx)}, "m",
-                              "interface height y(x) per node column, (frame, i)");
-    create_extendible<double>(prefix + "interface_spectrum", {nk}, "m^2",
-                              "power spectrum of y(x) - mean per k of k_per_m, (frame, k)");
-    create_extendible<double>(prefix + "mean_k_per_m", {}, "1/m", "mean wave number <k> of rho, (frame)");
-    create_extendible<double>(prefix + "sigma_k_per_m", {}, "1/m", "spread sigma_k of the wave number, (frame)");
-    create_extendible<double>(prefix + "interface_peak_k_per_m", {}, "1/m",
-                              "wave number of the interface spectrum's peak, (frame)");
-  }
-  check_size(prefix + "interface_spectrum", record.interface_spectrum.size,
-             std::size_t(datasets_.at(prefix + "interface_spectrum")->row_elements()));
-  append_to(prefix + "interface_height_m", record.interface_height_m.data, 1);
-  append_to(prefix + "interface_spectrum", record.interface_spectrum.data, 1);
-  append_to(prefix + "mean_k_per_m", &record.mean_k_per_m, 1);
-  append_to(prefix + "sigma_k_per_m", &record.sigma_k_per_m, 1);
-  append_to(prefix + "interface_peak_k_per_m", &record.interface_peak_k_per_m, 1);
-  append_to(prefix + "step", &record.step, 1);
-  append_to(prefix + "time_s", &record.time_s, 1);
+  if (!analysis_) throw FileError(path_ + ": " + analysis_group + ": start_analysis was not called");
+  analysis_->append(record);
   flush();
 }
 
 void OutputFile::append_row(const std::string& name, ArrayRef<double> row, const std::string& units) {
-  const bool is_new = !datasets_.count(name);
-  if (is_new) create_extendible<double>(name, {row.size}, units, "");
-  append_rows(name, row, 1);
+  if (!datasets_->contains(name)) datasets_->create<double>(name, {row.size}, units, "");
+  datasets_->append_rows(name, row, 1);
 }
 
 void OutputFile::append_value(const std::string& name, double value, const std::string& units) {
-  const bool is_new = !datasets_.count(name);
-  if (is_new) create_extendible<double>(name, {}, units, "");
-  append_rows(name, ArrayRef<double>(&value, 1), 1);
+  if (!datasets_->contains(name)) datasets_->create<double>(name, {}, units, "");
+  datasets_->append_rows(name, ArrayRef<double>(&value, 1), 1);
 }
 
 void OutputFile::flush() {
@@ -295,7 +341,8 @@ void OutputFile::flush() {
 
 void OutputFile::close() {
   flush();
-  datasets_.clear();
+  datasets_->clear();
+  analysis_.reset();
   file_->close();
 }
 
@@ -312,20 +359,8 @@ void OutputFile::write_xdmf() const {
 OutputReader::OutputReader(const std::string& path)
     : path_(path), file_(std::make_unique<h5::File>(path, h5::File::Mode::read_only)) {
   const h5::File& file = *file_;
-  if (!file.has_attribute("/", "format") || file.string_attribute("/", "format") != output_format_name)
-    file.fail("", "not a grt-kokkos output file");
-  format_version_ = file.attribute<std::int32_t>("/", "format_version");
-  if (format_version_ > output_format_version)
-    file.fail("", "format_version " + std::to_string(format_version_) + " is newer than this program reads (" +
-                      std::to_string(output_format_version) + ")");
-  grid_.nx = file.attribute<std::int32_t>("/grid", "nx");
-  grid_.ny = file.attribute<std::int32_t>("/grid", "ny");
-  grid_.dx_m = file.attribute<double>("/grid", "dx_m");
-  grid_.dy_m = file.attribute<double>("/grid", "dy_m");
-  const auto origin = file.attribute_values<double>("/grid", "origin_m");
-  if (origin.size() != 2) file.fail("/grid attribute origin_m", "expected 2 values");
-  grid_.origin_x_m = origin[0];
-  grid_.origin_y_m = origin[1];
+  format_version_ = checked_format_version(file);
+  grid_ = read_grid(file);
   frame_count_ = std::size_t(file.shape("/time").at(0));
   grain_count_ = std::size_t(file.shape("/particles/diameter").at(0));
 }
@@ -355,6 +390,68 @@ std::vector<double> OutputReader::solid_fraction(std::size_t frame) const {
   std::vector<double> values(grid_.node_count());
   file_->read_rows<double>("/fields/solid_fraction", frame, 1, values.data());
   return values;
+}
+
+AnalysisWriter::AnalysisWriter(h5::File& file, const std::string& group, std::size_t nx, ArrayRef<double> k_per_m,
+                               double interface_threshold)
+    : datasets_(std::make_unique<OutputDatasets>(file)), prefix_(group + "/") {
+  file.write<double>(prefix_ + "k_per_m", k_per_m.data, {k_per_m.size});
+  describe(file, prefix_ + "k_per_m", "1/m", "wave number k = 1/wavelength of each spectrum column, (k)");
+  file.set_attribute<double>(group, "interface_threshold", interface_threshold);
+  OutputDatasets& datasets = *datasets_;
+  datasets.create<double>(prefix_ + "time_s", {}, "s", "simulated time of each analysed frame, (frame)");
+  datasets.create<std::int64_t>(prefix_ + "step", {}, "1", "time step of each analysed frame, (frame)");
+  datasets.create<double>(prefix_ + "interface_height_m", {nx}, "m",
+                          "interface height y(x) per node column, (frame, i)");
+  datasets.create<double>(prefix_ + "interface_spectrum", {k_per_m.size}, "m^2",
+                          "power spectrum of y(x) - mean per k of k_per_m, (frame, k)");
+  datasets.create<double>(prefix_ + "mean_k_per_m", {}, "1/m", "mean wave number <k> of rho, (frame)");
+  datasets.create<double>(prefix_ + "sigma_k_per_m", {}, "1/m", "spread sigma_k of the wave number, (frame)");
+  datasets.create<double>(prefix_ + "interface_peak_k_per_m", {}, "1/m",
+                          "wave number of the interface spectrum's peak, (frame)");
+}
+
+AnalysisWriter::~AnalysisWriter() = default;
+
+void AnalysisWriter::append(const AnalysisRecord& record) {
+  OutputDatasets& datasets = *datasets_;
+  const std::string heights = prefix_ + "interface_height_m", spectrum = prefix_ + "interface_spectrum";
+  datasets.check_size(heights, record.interface_height_m.size, datasets.row_elements(heights));
+  datasets.check_size(spectrum, record.interface_spectrum.size, datasets.row_elements(spectrum));
+  datasets.append(heights, record.interface_height_m.data, 1);
+  datasets.append(spectrum, record.interface_spectrum.data, 1);
+  datasets.append(prefix_ + "mean_k_per_m", &record.mean_k_per_m, 1);
+  datasets.append(prefix_ + "sigma_k_per_m", &record.sigma_k_per_m, 1);
+  datasets.append(prefix_ + "interface_peak_k_per_m", &record.interface_peak_k_per_m, 1);
+  datasets.append(prefix_ + "step", &record.step, 1);
+  datasets.append(prefix_ + "time_s", &record.time_s, 1);
+}
+
+void replace_analysis(const std::string& path, ArrayRef<double> k_per_m, double interface_threshold,
+                      const std::vector<AnalysisRecord>& records) {
+  h5::File file(path, h5::File::Mode::read_write);
+  checked_format_version(file);
+  const OutputGrid grid = read_grid(file);
+  // The old group goes first, so the new one reuses its space (HDF5 reuses freed space only
+  // while the file stays open; removed last, every analysis would grow the file by the old
+  // group's chunks). The new group is written under another name and renamed once complete,
+  // so a reader never sees a partial /analysis.
+  const std::string incomplete = analysis_group + "_incomplete";
+  for (const std::string& stale : {analysis_group, incomplete})
+    if (file.exists(stale)) file.remove(stale);
+  try {
+    AnalysisWriter writer(file, incomplete, std::size_t(grid.nx), k_per_m, interface_threshold);
+    for (const AnalysisRecord& record : records) writer.append(record);
+  } catch (const FileError&) {
+    try {
+      if (file.exists(incomplete)) file.remove(incomplete);
+    } catch (const FileError&) {
+      // The write's error is the one to report; the next replace_analysis removes the rest.
+    }
+    throw;
+  }
+  file.move(incomplete, analysis_group);
+  file.close();
 }
 
 }  // namespace grt

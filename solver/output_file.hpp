@@ -5,7 +5,6 @@
 // time loop copies device data into host arrays and hands them over as ArrayRef.
 
 #include <cstdint>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,8 +19,10 @@ struct Info;
 }
 namespace h5 {
 class File;
-class ExtendibleDataset;
 }  // namespace h5
+struct FrameAnalysis;
+class OutputDatasets;
+class AnalysisWriter;
 
 /// Root attribute format_version. Raised when a reader of the old layout would misread a file.
 inline constexpr int output_format_version = 1;
@@ -99,6 +100,10 @@ struct AnalysisRecord {
   double interface_peak_k_per_m = 0.0;  ///< k of the largest interface_spectrum entry
 };
 
+/// The row of one analysed frame (docs/analysis.md, "In the output file"); it refers to the
+/// arrays of `analysis`, which must outlive it.
+AnalysisRecord analysis_record(double time_s, std::int64_t step, const FrameAnalysis& analysis);
+
 class OutputFile {
  public:
   /// Creates the file and writes the root attributes, /grid and /particles/diameter. An existing
@@ -118,10 +123,10 @@ class OutputFile {
   /// close(), so a killed run loses at most the steps since its last frame.
   void append_step_stats(const StepStats& stats);
 
-  /// /analysis/k_per_m, the wave numbers of every spectrum row; written once.
-  void write_analysis_wave_numbers(ArrayRef<double> k_per_m);
-  /// Appends to /analysis/time, /analysis/step, interface_height_m, interface_spectrum,
-  /// mean_k_per_m, sigma_k_per_m and interface_peak_k_per_m, then flushes.
+  /// Creates the /analysis group (AnalysisWriter) for spectra over k_per_m and interfaces drawn
+  /// at interface_threshold, then flushes; once, before the first append_analysis.
+  void start_analysis(ArrayRef<double> k_per_m, double interface_threshold);
+  /// Appends one row to the /analysis datasets (AnalysisWriter::append), then flushes.
   void append_analysis(const AnalysisRecord& record);
 
   /// Appends one row to the extendible dataset `name` (an absolute path), created at the first
@@ -142,14 +147,6 @@ class OutputFile {
 
  private:
   struct StatsColumns;
-  template <class T>
-  void create_extendible(const std::string& name, const std::vector<std::size_t>& row_shape, const std::string& units,
-                         const std::string& description);
-  template <class T>
-  void append_to(const std::string& name, const T* values, std::size_t row_count);
-  template <class T>
-  void append_rows(const std::string& name, ArrayRef<T> values, std::size_t row_count);
-  void check_size(const std::string& name, std::size_t actual, std::size_t expected) const;
   void write_header(const OutputSetup& setup);
   void write_pending_stats();
   void write_xdmf() const;
@@ -162,9 +159,44 @@ class OutputFile {
   std::size_t phase_count_ = 0;
   std::vector<double> times_s_;
   std::unique_ptr<h5::File> file_;
-  std::map<std::string, std::unique_ptr<h5::ExtendibleDataset>> datasets_;
+  std::unique_ptr<OutputDatasets> datasets_;  ///< all but those of analysis_
+  std::unique_ptr<AnalysisWriter> analysis_;
   std::unique_ptr<StatsColumns> pending_stats_;
 };
+
+/// Writes the /analysis group of an output file (docs/output-format.md): its wave numbers
+/// k_per_m, the attribute interface_threshold and one row per analysed frame. The one writer of
+/// that layout: OutputFile uses it during a run, replace_analysis() on an existing file.
+class AnalysisWriter {
+ public:
+  /// Writes <group>/k_per_m and the attribute interface_threshold of the group and creates the
+  /// empty row datasets, for interfaces of nx columns; `group` ("/analysis" in a finished file)
+  /// must not hold them yet.
+  AnalysisWriter(h5::File& file, const std::string& group, std::size_t nx, ArrayRef<double> k_per_m,
+                 double interface_threshold);
+  ~AnalysisWriter();
+  AnalysisWriter(const AnalysisWriter&) = delete;
+  AnalysisWriter& operator=(const AnalysisWriter&) = delete;
+
+  /// Appends to <group>/time_s, step, interface_height_m, interface_spectrum, mean_k_per_m,
+  /// sigma_k_per_m and interface_peak_k_per_m (time_s last, as /time of a frame). Throws
+  /// FileError, naming the dataset, if an array has the wrong size. Does not flush.
+  void append(const AnalysisRecord& record);
+
+ private:
+  std::unique_ptr<OutputDatasets> datasets_;
+  std::string prefix_;  ///< the group's name and "/"
+};
+
+/// Replaces the /analysis group of the existing output file `path` by one that holds `records`
+/// (one per analysed frame), written by AnalysisWriter, and closes the file. The old group is
+/// removed first, so that the new one reuses its space, and the new one is written under
+/// another name and renamed to /analysis once complete: if a write fails the file is a valid
+/// output without /analysis, never one with a partial group. Nothing but /analysis is touched.
+/// Throws FileError if the file cannot be opened for writing or is not a grt-kokkos output file
+/// (both before anything is changed), or if a write fails.
+void replace_analysis(const std::string& path, ArrayRef<double> k_per_m, double interface_threshold,
+                      const std::vector<AnalysisRecord>& records);
 
 /// Reads an output file back: its grid, frame times and the solid fraction of any frame (what
 /// `grt-kokkos analyze` needs). Works on a file still being written; it sees the frames flushed

@@ -179,7 +179,7 @@ class Run {
     output_ = std::make_unique<OutputFile>(output_path, setup);
     if (scene.analysis.enabled) {
       analyzer_.emplace(sampler_.grid().nx, sampler_.grid().dx_m, scene.analysis.interface_threshold);
-      output_->write_analysis_wave_numbers(analyzer_->k_per_m());
+      output_->start_analysis(analyzer_->k_per_m(), analyzer_->interface_threshold());
     }
   }
 
@@ -233,6 +233,7 @@ class Run {
                              f.position_m, f.velocity_mps});
     });
     frames_.advance_past(sim_->time_s());
+    last_frame_step_ = sim_->step();
   }
 
   void analyze() {
@@ -241,9 +242,7 @@ class Run {
       const auto rho = sampler_.solid_fraction(*sim_);
       const FrameAnalysis a =
           analyzer_->analyze({g.nx, g.ny, g.dx_m, g.dy_m, std::vector<double>(rho.begin(), rho.end())});
-      output_->append_analysis({sim_->time_s(), sim_->step(), a.interface.height_m, a.interface_spectrum,
-                                a.solid_fraction_moments.mean_k_per_m, a.solid_fraction_moments.sigma_k_per_m,
-                                a.interface_moments.peak_k_per_m});
+      output_->append_analysis(analysis_record(sim_->time_s(), sim_->step(), a));
       char text[64];
       std::snprintf(text, sizeof text, "<k> = %.3f 1/mm", a.solid_fraction_moments.mean_k_per_m * 1e-3);
       mean_k_text_ = text;
@@ -259,7 +258,7 @@ class Run {
   }
 
   void finish_outputs() {
-    if (output_->frame_count() == 0 || !frames_.due(sim_->time_s())) write_frame();
+    if (last_frame_step_ != sim_->step()) write_frame();  // the end state, unless the cadence just wrote it
     write_checkpoint_now();
     output_->close();
   }
@@ -293,6 +292,7 @@ class Run {
   PhaseTimer io_{{"output", "analysis", "checkpoint"}};
   std::string mean_k_text_;
   long first_step_ = sim_->step();
+  long last_frame_step_ = -1;  ///< step of the last frame written; none yet
 };
 
 Scene resolve_scene(const RunOptions& o, std::optional<CheckpointState>& restart) {

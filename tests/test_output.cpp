@@ -26,29 +26,13 @@
 #include "solver/hdf5_io.hpp"
 #include "solver/output_file.hpp"
 #include "solver/xdmf.hpp"
+#include "temporary_directory.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using grt::Real;
-
-/// A fresh directory under the system's temporary directory, removed with everything in it.
-class TemporaryDirectory {
- public:
-  TemporaryDirectory() {
-    std::string pattern = (fs::temp_directory_path() / "grt-test-output-XXXXXX").string();
-    if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TemporaryDirectory() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
+using grt::test::TemporaryDirectory;
 
 template <class T>
 bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
@@ -375,7 +359,8 @@ TEST(OutputFile, AppendsAnalysisRowsAndGenericSeries) {
   const std::vector<double> k_per_m{178.6, 357.1};
   {
     grt::OutputFile out(path, run.setup());
-    out.write_analysis_wave_numbers(k_per_m);
+    out.start_analysis(k_per_m, 0.3);
+    EXPECT_THROW(out.start_analysis(k_per_m, 0.3), grt::FileError) << "a second /analysis";
     for (int f = 0; f < 3; ++f) {
       const std::vector<double> height = uniform<double>(5, 0.0, 4e-3, 60 + f), spectrum{1e-9 * f, 2e-9};
       grt::AnalysisRecord record;
@@ -405,6 +390,7 @@ TEST(OutputFile, AppendsAnalysisRowsAndGenericSeries) {
   const grt::h5::File file(path, grt::h5::File::Mode::read_only);
   using Shape = grt::h5::Shape;
   EXPECT_EQ(file.read<double>("/analysis/k_per_m"), k_per_m);
+  EXPECT_EQ(file.attribute<double>("/analysis", "interface_threshold"), 0.3);
   EXPECT_EQ(file.shape("/analysis/interface_height_m"), (Shape{3, 5}));
   EXPECT_EQ(file.shape("/analysis/interface_spectrum"), (Shape{3, 2}));
   EXPECT_EQ(file.read<double>("/analysis/mean_k_per_m"), (std::vector<double>{200.0, 201.0, 202.0}));
