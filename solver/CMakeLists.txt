@@ -20,6 +20,7 @@ add_custom_command(
 
 add_library(grt_solver STATIC
   analysis_field.cpp
+  analyze.cpp
   build_info.cpp
   checkpoint.cpp
   contact_stage.cpp

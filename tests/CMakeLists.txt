@@ -31,6 +31,6 @@ grt_add_test(test_pressure test_stencil.cpp)
 
 # Output files are also checked by an independent reader (h5py); those checks skip without it.
 set(GRT_TEST_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python 3 with numpy and h5py for the output tests")
-grt_add_test(test_output test_output.cpp)
+grt_add_test(test_output test_output.cpp test_analyze.cpp)
 target_compile_definitions(test_output PRIVATE GRT_TEST_PYTHON="${GRT_TEST_PYTHON}"
                                                GRT_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

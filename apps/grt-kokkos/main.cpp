@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "solver/analyze.hpp"
 #include "solver/build_info.hpp"
 #include "solver/run.hpp"
 #include "solver/runtime.hpp"
@@ -30,6 +31,19 @@ void add_run_options(CLI::App& run, grt::RunOptions& o) {
   run.get_option("--restart")->excludes(run.get_option("scene"))->excludes(run.get_option("--packing"));
 }
 
+/// --threshold is only set in `o` when given, so the scene's threshold applies otherwise.
+CLI::Option* add_analyze_options(CLI::App& analyze, grt::AnalyzeOptions& o, double& threshold) {
+  analyze.add_option("output", o.output_path, "Output file of a run (HDF5); /analysis in it is replaced")
+      ->required()
+      ->check(CLI::ExistingFile);
+  analyze.add_option("--csv", o.csv_path,
+                     "CSV of <k>, sigma_k and the interface peak per frame (default: the output's name with .csv); "
+                     "the interface spectra go to <its name>-interface-spectra.csv beside it");
+  return analyze.add_option("--threshold", threshold,
+                            "Solid fraction in (0, 1) that marks the interface (default: the scene's "
+                            "analysis.interface_threshold)");
+}
+
 }  // namespace
 
 int main(int argc, char* argv[]) {
@@ -49,10 +63,19 @@ int main(int argc, char* argv[]) {
   grt::RunOptions run_options;
   auto* run = app.add_subcommand("run", "Run a simulation: settle the packing, turn the cell over, write the output");
   add_run_options(*run, run_options);
+  grt::AnalyzeOptions analyze_options;
+  double threshold = 0.0;
+  auto* analyze = app.add_subcommand(
+      "analyze", "Analyse every frame of an output file: write /analysis into it and the CSV files beside it");
+  const CLI::Option* threshold_option = add_analyze_options(*analyze, analyze_options, threshold);
 
   CLI11_PARSE(app, program_argv.argc(), program_argv.argv());
 
   if (*info) std::cout << grt::build::format_info(grt::build::collect_info());
   if (*run) return grt::run_command(run_options);
+  if (*analyze) {
+    if (threshold_option->count() > 0) analyze_options.interface_threshold = threshold;
+    return grt::analyze_command(analyze_options);
+  }
   return 0;
 }
