@@ -1,8 +1,11 @@
 """The paper's analysis in numpy, with the same definitions as solver/interface.cpp and
 solver/spectrum.cpp (docs/analysis.md), and the reading of a run's HDF5 file.
 
-Used by figures.py and collapse.py: a file's /analysis group is read when present, otherwise
-everything is computed here from /fields/solid_fraction, so the figures work on any output.
+Used by figures.py and collapse.py: a file's /analysis group is read when it is the analysis of
+the file's frames at the threshold asked for (as `grt-kokkos analyze run.h5` writes it),
+otherwise everything is computed here from /fields/solid_fraction, so the figures work on any
+output. A run's own /analysis is at the analysis cadence (analysis.interval_s), which is not the
+frames' (output.frame_interval_s), so its rows cannot be drawn against the frames.
 """
 
 import tomllib
@@ -92,10 +95,11 @@ class Run:
             self.scene = _text(f.attrs.get("scene", ""))
             self.threshold = self._threshold(f, threshold)
             self.has_fields = "fields/solid_fraction" in f
-            if "analysis" in f:
+            unusable = _why_analysis_is_not_of_the_frames(f, self.time_s, self.threshold)
+            if unusable is None:
                 self._read_analysis(f["analysis"])
             else:
-                self._compute_analysis(f["fields/solid_fraction"])
+                self._compute_analysis(f["fields/solid_fraction"], unusable)
 
     @property
     def width_m(self):
@@ -128,8 +132,8 @@ class Run:
         self.sigma_k_per_m = a["sigma_k_per_m"][...]
         self.interface_peak_k_per_m = a["interface_peak_k_per_m"][...]
 
-    def _compute_analysis(self, solid_fraction):
-        self.analysis_source = "computed from /fields/solid_fraction"
+    def _compute_analysis(self, solid_fraction, reason):
+        self.analysis_source = f"computed from /fields/solid_fraction ({reason})"
         self.k_per_m = wave_numbers_per_m(self.nx, self.dx_m)
         frames = solid_fraction.shape[0]
         self.interface_height_m = np.empty((frames, self.nx))
@@ -143,6 +147,20 @@ class Run:
         self.interface_spectrum = line_power(self.interface_height_m)
         self.mean_k_per_m, self.sigma_k_per_m, _ = spectrum_moments(self.k_per_m, mean_spectrum, field_scale)
         _, _, self.interface_peak_k_per_m = spectrum_moments(self.k_per_m, self.interface_spectrum, self.height_m)
+
+
+def _why_analysis_is_not_of_the_frames(f, frame_time_s, threshold):
+    """None if f's /analysis has one row per frame, at the frames' times, made at `threshold`;
+    else why not."""
+    if "analysis" not in f:
+        return "the file has no /analysis"
+    a = f["analysis"]
+    if "time_s" not in a or not np.array_equal(a["time_s"][...], frame_time_s):
+        return "/analysis is not at the frames' times; grt-kokkos analyze writes that"
+    stored = a.attrs.get("interface_threshold")
+    if stored is not None and float(stored) != threshold:
+        return f"/analysis used the threshold {float(stored):g}, not {threshold:g}"
+    return None
 
 
 def _text(value):

@@ -71,6 +71,7 @@ def add_analysis(path):
     with h5py.File(path, "a") as h5:
         a = h5.create_group("analysis")
         a.attrs["interface_threshold"] = run.threshold
+        a["time_s"] = run.time_s
         for name in ("interface_height_m", "interface_spectrum", "k_per_m", "mean_k_per_m", "sigma_k_per_m",
                      "interface_peak_k_per_m"):
             a[name] = getattr(run, name)
