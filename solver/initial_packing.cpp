@@ -66,7 +66,8 @@ PackingResult make_packing(const Scene& scene, const PackingProgress& progress) 
   while (sim.time_s() < scene.packing.max_time_s) {
     run_interval();
     const double e = energy_mgd();
-    if (progress) progress(sim.time_s(), e);
+    result.final_energy_mgd = e;
+    if (progress) progress(sim.step(), sim.time_s(), e);
     peak = std::max(peak, e);
     if (e < 0.1 * peak) break;
   }
@@ -76,7 +77,7 @@ PackingResult make_packing(const Scene& scene, const PackingProgress& progress) 
     sim.stop_grains();
     run_interval();
     result.final_energy_mgd = energy_mgd();
-    if (progress) progress(sim.time_s(), result.final_energy_mgd);
+    if (progress) progress(sim.step(), sim.time_s(), result.final_energy_mgd);
     if (result.final_energy_mgd < scene.packing.settled_kinetic_energy_mgd) {
       result.settled = true;
       break;

@@ -23,8 +23,8 @@ struct PackingResult {
   bool settled = false;           ///< below the threshold before packing.max_time_s
 };
 
-/// Called every few steps while settling (for progress): simulated time, energy in m̄ g d̄.
-using PackingProgress = std::function<void(double time_s, double energy_mgd)>;
+/// Called every few steps while settling (for progress): steps done, simulated time, energy in m̄ g d̄.
+using PackingProgress = std::function<void(long step, double time_s, double energy_mgd)>;
 
 /// Places and settles the grains of `scene` (seeded by grains.seed: reproducible).
 template <class ExecSpace>

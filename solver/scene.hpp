@@ -83,12 +83,12 @@ struct Scene {
   };
   struct Contacts {
     ContactScheme scheme = ContactScheme::gauss_seidel;
-    double relaxation = 1.0;            ///< factor on each impulse update
-    double tolerance = 1e-3;            ///< largest relative impulse change per sweep
-    std::int64_t max_iterations = 50;   ///< sweeps per step
-    double alert_distance_d = 0.2;      ///< contacts are pairs with gap below this
-    double overlap_recovery = 0.2;      ///< fraction of an overlap removed per step
-    double max_overlap_d = 0.2;         ///< an overlap above this stops the run as failed
+    double relaxation = 1.0;           ///< factor on each impulse update
+    double tolerance = 1e-3;           ///< largest relative impulse change per sweep
+    std::int64_t max_iterations = 50;  ///< sweeps per step
+    double alert_distance_d = 0.2;     ///< contacts are pairs with gap below this
+    double overlap_recovery = 0.2;     ///< fraction of an overlap removed per step
+    double max_overlap_d = 0.2;        ///< an overlap above this stops the run as failed
   };
   struct Pressure {
     PressureMethod method = PressureMethod::multigrid;
