@@ -202,7 +202,7 @@ void run_sweeps(benchmark::State& state, SweepProblem& p) {
   grt::bench::run_kernel(state, bytes, [&] { solve(p, settings, workspace); });
   state.SetLabel(variant_name(variant));
   contact_counters(state, contacts, grains);
-  state.counters["iterations"] = report.iterations;
+  state.counters["sweeps"] = report.iterations;
   state.counters["converged"] = report.converged;
   state.counters["relative_change"] = report.relative_impulse_change;
   state.counters["gap_violation_m"] = report.max_gap_violation_m;
