@@ -208,6 +208,20 @@ TEST(Multigrid, VCycleStillConvergesWithAThousandfoldContrast) {
   RecordProperty("factor_161x246_cutoff0.02", std::to_string(worst_factor(norms, 1)));
 }
 
+TEST(MultigridCg, ConvergesWhereNearlyFloatingBubblesSlowTheVCycle) {
+  // ρ_c = 0.02: air pockets 4600 times more permeable than the packing, with tiny storage.
+  // On this field plain V-cycles need 41 cycles to 1e-10; CG removes the few slow modes.
+  using Space = grt::test::DefaultSpace;
+  const auto system = paper_like_system<Space>(grt::NodeGrid::for_cell(0.035, 0.022, 0.35e-3), 6, 0.02, 2e-5);
+  const auto cg = solve_on<Space>(system, settings_for(SolverKind::multigrid_cg, 1e-10));
+  EXPECT_TRUE(cg.report.converged()) << cg.report.message;
+  EXPECT_LE(cg.report.iterations, 12);
+  auto cycles = settings_for(SolverKind::multigrid, 1e-10);
+  cycles.max_iterations = 200;
+  RecordProperty("multigrid_cycles", solve_on<Space>(system, cycles).report.iterations);
+  RecordProperty("multigrid_cg_iterations", cg.report.iterations);
+}
+
 TEST(Multigrid, VCycleReducesTheResidualFivefoldAtFourTimesFiner) {
   using Space = grt::test::DefaultSpace;
   const auto grid = paper_cell(0.35e-3 / 4);  // 641 × 983
