@@ -22,6 +22,13 @@ struct GasStepHostFields {
   HostField rho_before, rho_after, ux, uy, p_before;
 };
 
+/// The values as the device fields of type Real hold them (a no-op in double builds), so that
+/// host references see exactly what the kernels see.
+inline HostField rounded_to_real(HostField f) {
+  for (auto& v : f.values) v = double(Real(v));
+  return f;
+}
+
 template <class Mem>
 GasStepFields<Mem> to_device(const GasStepHostFields& h) {
   return {to_device<Real, Mem>(h.rho_before, "rho_before"), to_device<Real, Mem>(h.rho_after, "rho_after"),

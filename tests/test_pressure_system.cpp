@@ -239,12 +239,14 @@ TYPED_TEST(PressureSystem, ClosedCellConservesGasWithMovingGrains) {
   auto grains = grt::test::HostGrains::jittered_packing(g, 140e-6, 0.05, 7);
   GasStepHostFields fields = uniform_fields(g, 0.0, 0.0);
   grains.smooth(g, fields.rho_before, fields.ux, fields.uy);
+  fields.rho_before = grt::test::rounded_to_real(fields.rho_before);
   const double dt_s = 5e-4;  // 25 µm per step at 0.05 m/s: ρ changes by a few % every step
   double largest_change = 0.0;
   for (int step = 0; step < 6; ++step) {
     grains.move(g, dt_s);
     HostField unused_x, unused_y;
     grains.smooth(g, fields.rho_after, unused_x, unused_y);
+    fields.rho_after = grt::test::rounded_to_real(fields.rho_after);
     const auto p_after = step_on<TypeParam>(g, fields, dt_s, {}, tight());
     const double before = gas_content(g, fields.rho_before, fields.p_before);
     const double after = gas_content(g, fields.rho_after, p_after);
@@ -252,6 +254,7 @@ TYPED_TEST(PressureSystem, ClosedCellConservesGasWithMovingGrains) {
     EXPECT_GT(grt::test::max_abs(p_after), 1.0);  // the grains did compress the gas
     fields.p_before = p_after;
     grains.smooth(g, fields.rho_before, fields.ux, fields.uy);
+    fields.rho_before = grt::test::rounded_to_real(fields.rho_before);
   }
   EXPECT_LE(largest_change, 1e-10);
   char text[32];
@@ -277,7 +280,7 @@ TYPED_TEST(PressureSystem, RightHandSideCarriesGasWithTheGrains) {
   auto fields = uniform_fields(g, 0.5, 0.5);
   fields.ux = HostField(g.nx, g.ny, 0.01);
   const auto rhs = assembled_rhs<TypeParam>(g, fields, 1e-3, {});
-  const double flux_per_length = 0.5 * gas.ambient_pressure_Pa * 0.01;
+  const double flux_per_length = (1.0 - as_real(0.5)) * gas.ambient_pressure_Pa * as_real(0.01);
   for (int j = 0; j < g.ny; ++j) {
     const double ly = (j == 0 || j == g.ny - 1) ? 0.5e-3 : 1e-3;
     EXPECT_NEAR(rhs(j, 0), -flux_per_length * ly, 1e-9);
