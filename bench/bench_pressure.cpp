@@ -9,7 +9,7 @@
 // 2. Solvers on the paper-like system (tests/pressure_fields.hpp, Δt = 2e-5 s, ρ_c = 0.25) of
 //    the paper grid and 2× / 4× finer, from a zero initial guess to a relative residual of
 //    1e-10 (BM_Solver/<grid>/<solver>), multigrid setup included; Jacobi and Gauss–Seidel get
-//    ~20 s of sweeps at most. Printed: the residual and the error (max norm, against a
+//    ~40 s of sweeps at most on the paper grid, ~20 s on the finer ones. Printed: the residual and the error (max norm, against a
 //    multigrid-CG solution at 1e-13) versus wall time, as lines
 //      curve <grid> <solver> <seconds> <iterations> <rel_residual> <rel_error>
 //    and the time, iterations and error at 1e-6 and at 1e-10 as a line "table ...", also as
@@ -248,7 +248,8 @@ const Sample* first_below(const std::vector<Sample>& samples, double tolerance) 
 
 void BM_Solver(benchmark::State& state, int refinement, grt::SolverKind kind) {
   const auto& p = paper_system(paper_grid(refinement));
-  grt::PressureLinearSolver<Space> solver(settings_for(p, kind, 20.0));
+  // Relaxation gets ~40 s of sweeps on the paper grid, where it can finish, ~20 s on finer ones.
+  grt::PressureLinearSolver<Space> solver(settings_for(p, kind, refinement == 1 ? 40.0 : 20.0));
   std::vector<Sample> best;
   for (auto _ : state) {
     // A shared machine: neighbours preempt us at random. Multigrid solves take ~0.1 s, so they
