@@ -22,8 +22,7 @@ SolveReport GasPressureStep<ExecSpace>::advance(const NodeGrid& grid, const GasS
     return report;
   }
   assemble_pressure_system<ExecSpace>(grid, fields, gas_, dt_s, open_, system_);
-  Kokkos::deep_copy(overpressure_after_Pa, p);
-  zero_fixed_nodes<ExecSpace>(system_.op, overpressure_after_Pa);
+  Kokkos::deep_copy(overpressure_after_Pa, p);  // the initial guess (the solver zeroes fixed nodes)
   return solver_.solve(system_.op, system_.rhs, overpressure_after_Pa);
 }
 

@@ -24,9 +24,6 @@ class GasPressureStep {
   SolveReport advance(const NodeGrid& grid, const GasStepFields<Mem>& fields, double dt_s,
                       const NodeFieldDouble<Mem>& overpressure_after_Pa);
 
-  const PressureSystem<Mem>& system() const { return system_; }
-  const GasParameters& gas() const { return gas_; }
-
  private:
   GasParameters gas_;
   OpenWalls open_;
