@@ -37,6 +37,9 @@ const char* to_string(SolverKind kind);
 const char* to_string(SolveStatus status);
 std::optional<SolverKind> solver_kind_from_string(const std::string& name);
 
+/// The defaults, MG-CG at a relative residual of 1e-8, are the recommended setting: as fast as
+/// plain multigrid, robust where V-cycles stall, and an error six orders below the
+/// discretisation error (docs/pressure-solver.md §5).
 struct SolverSettings {
   SolverKind kind = SolverKind::multigrid_cg;
   double relative_tolerance = 1e-8;

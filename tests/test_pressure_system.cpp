@@ -136,9 +136,11 @@ std::pair<double, double> manufactured_errors(int intervals_x) {
       host.rho_before(j, i) = host.rho_after(j, i) = mms_rho(x, y);
       host.ux(j, i) = mms_ux(x, y), host.uy(j, i) = mms_uy(x, y), host.p_before(j, i) = mms_p(x, y);
     }
-  // A long step (D Δt / Δ² > 1e4): the storage term barely damps the error; we measure the
-  // spatial discretisation.
-  const double dt_s = 1.0;
+  // Δt with D Δt ≈ L² (D = K/φ ≈ 1 m²/s): at the grid scale diffusion dominates the storage
+  // term by D Δt / Δ² = 256…16384, so the error is that of the spatial discretisation; over the
+  // cell the storage term still pins the mean (a much longer step leaves the system nearly
+  // singular, and the O(Δ²) quadrature error of the source then shifts p by a large constant).
+  const double dt_s = 4e-4;
   grt::PressureSystem<Mem> system;
   grt::assemble_pressure_system<Space>(g, grt::test::to_device<Mem>(host), gas, dt_s, {}, system);
   HostField rhs = grt::test::to_host(system.rhs);
@@ -298,6 +300,7 @@ TEST(PressureDiscretisation, ConvergesAtSecondOrder) {
     RecordProperty("order_max_" + std::to_string(k), std::to_string(max_order));
     RecordProperty("order_rms_" + std::to_string(k), std::to_string(rms_order));
     if (k + 1 == errors.size()) {
+      ::testing::Test::RecordProperty("finest_max_error_Pa", std::to_string(errors[k].first));
       EXPECT_GE(max_order, 1.8);
       EXPECT_LE(max_order, 2.2);
       EXPECT_GE(rms_order, 1.8);
