@@ -136,9 +136,11 @@ std::pair<double, double> manufactured_errors(int intervals_x) {
       host.rho_before(j, i) = host.rho_after(j, i) = mms_rho(x, y);
       host.ux(j, i) = mms_ux(x, y), host.uy(j, i) = mms_uy(x, y), host.p_before(j, i) = mms_p(x, y);
     }
-  // A long step (D Δt / Δ² > 1e4): the storage term barely damps the error; we measure the
-  // spatial discretisation.
-  const double dt_s = 1.0;
+  // Δt with D Δt ≈ L² (D = K/φ ≈ 1 m²/s): at the grid scale diffusion dominates the storage
+  // term by D Δt / Δ² = 256…16384, so the error is that of the spatial discretisation; over the
+  // cell the storage term still pins the mean (a much longer step leaves the system nearly
+  // singular, and the O(Δ²) quadrature error of the source then shifts p by a large constant).
+  const double dt_s = 4e-4;
   grt::PressureSystem<Mem> system;
   grt::assemble_pressure_system<Space>(g, grt::test::to_device<Mem>(host), gas, dt_s, {}, system);
   HostField rhs = grt::test::to_host(system.rhs);
@@ -239,12 +241,14 @@ TYPED_TEST(PressureSystem, ClosedCellConservesGasWithMovingGrains) {
   auto grains = grt::test::HostGrains::jittered_packing(g, 140e-6, 0.05, 7);
   GasStepHostFields fields = uniform_fields(g, 0.0, 0.0);
   grains.smooth(g, fields.rho_before, fields.ux, fields.uy);
+  fields.rho_before = grt::test::rounded_to_real(fields.rho_before);
   const double dt_s = 5e-4;  // 25 µm per step at 0.05 m/s: ρ changes by a few % every step
   double largest_change = 0.0;
   for (int step = 0; step < 6; ++step) {
     grains.move(g, dt_s);
     HostField unused_x, unused_y;
     grains.smooth(g, fields.rho_after, unused_x, unused_y);
+    fields.rho_after = grt::test::rounded_to_real(fields.rho_after);
     const auto p_after = step_on<TypeParam>(g, fields, dt_s, {}, tight());
     const double before = gas_content(g, fields.rho_before, fields.p_before);
     const double after = gas_content(g, fields.rho_after, p_after);
@@ -252,6 +256,7 @@ TYPED_TEST(PressureSystem, ClosedCellConservesGasWithMovingGrains) {
     EXPECT_GT(grt::test::max_abs(p_after), 1.0);  // the grains did compress the gas
     fields.p_before = p_after;
     grains.smooth(g, fields.rho_before, fields.ux, fields.uy);
+    fields.rho_before = grt::test::rounded_to_real(fields.rho_before);
   }
   EXPECT_LE(largest_change, 1e-10);
   char text[32];
@@ -277,7 +282,7 @@ TYPED_TEST(PressureSystem, RightHandSideCarriesGasWithTheGrains) {
   auto fields = uniform_fields(g, 0.5, 0.5);
   fields.ux = HostField(g.nx, g.ny, 0.01);
   const auto rhs = assembled_rhs<TypeParam>(g, fields, 1e-3, {});
-  const double flux_per_length = 0.5 * gas.ambient_pressure_Pa * 0.01;
+  const double flux_per_length = (1.0 - as_real(0.5)) * gas.ambient_pressure_Pa * as_real(0.01);
   for (int j = 0; j < g.ny; ++j) {
     const double ly = (j == 0 || j == g.ny - 1) ? 0.5e-3 : 1e-3;
     EXPECT_NEAR(rhs(j, 0), -flux_per_length * ly, 1e-9);
@@ -295,6 +300,7 @@ TEST(PressureDiscretisation, ConvergesAtSecondOrder) {
     RecordProperty("order_max_" + std::to_string(k), std::to_string(max_order));
     RecordProperty("order_rms_" + std::to_string(k), std::to_string(rms_order));
     if (k + 1 == errors.size()) {
+      ::testing::Test::RecordProperty("finest_max_error_Pa", std::to_string(errors[k].first));
       EXPECT_GE(max_order, 1.8);
       EXPECT_LE(max_order, 2.2);
       EXPECT_GE(rms_order, 1.8);
