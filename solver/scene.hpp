@@ -91,7 +91,7 @@ struct Scene {
     double max_overlap_d = 0.2;        ///< an overlap above this stops the run as failed
   };
   struct Pressure {
-    PressureMethod method = PressureMethod::multigrid;
+    PressureMethod method = PressureMethod::mgcg;
     double tolerance = 1e-8;            ///< residual relative to the right-hand side
     std::int64_t max_iterations = 100;  ///< cycles or sweeps per step
   };

@@ -43,7 +43,9 @@ ContactStageSettings contact_settings(const Scene& scene, const std::vector<T>& 
   s.projection.overlap_recovery = scene.contacts.overlap_recovery;
   s.projection.relative_tolerance = scene.contacts.tolerance;
   s.projection.max_iterations = int(scene.contacts.max_iterations);
+  // The scene's one relaxation factor belongs to the scheme it selects.
   s.projection.jacobi_relaxation = scene.contacts.relaxation;
+  s.projection.gauss_seidel_relaxation = scene.contacts.relaxation;
   return s;
 }
 

@@ -83,7 +83,7 @@ TEST(Scene, KeysNotGivenTakeTheDocumentedDefaults) {
   EXPECT_EQ(scene.gravity.y_m_s2, -9.81);
   EXPECT_EQ(scene.time.max_displacement_d, 0.1);
   EXPECT_EQ(scene.contacts.scheme, grt::ContactScheme::gauss_seidel);
-  EXPECT_EQ(scene.pressure.method, grt::PressureMethod::multigrid);
+  EXPECT_EQ(scene.pressure.method, grt::PressureMethod::mgcg);
   EXPECT_DOUBLE_EQ(grt::grid_spacing_m(scene), 0.35e-3);
 
   // Every other field is the struct's default member initialiser.
