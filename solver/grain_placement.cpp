@@ -35,6 +35,16 @@ long lattice_rows_needed(long count, double width_m, double max_diameter_m, doub
   return rows;
 }
 
+PlacedGrains placed_grains(const std::vector<Real>& position_m, const std::vector<Real>& diameter_m) {
+  PlacedGrains g;
+  for (std::size_t i = 0; i < diameter_m.size(); ++i) {
+    g.x_m.push_back(position_m[2 * i]);
+    g.y_m.push_back(position_m[2 * i + 1]);
+    g.diameter_m.push_back(diameter_m[i]);
+  }
+  return g;
+}
+
 PlacedGrains place_grains_on_lattice(const PlacementRequest& r, std::mt19937_64& rng) {
   const double max_d = r.mean_diameter_m * (1.0 + r.polydispersity);
   const Lattice l = lattice_for(r.width_m, max_d, r.spacing_factor);

@@ -8,6 +8,8 @@
 #include <random>
 #include <vector>
 
+#include "kernels/precision.hpp"
+
 namespace grt {
 
 struct PlacedGrains {
@@ -26,6 +28,10 @@ struct PlacementRequest {
 /// inside its lattice site by at most half the free space, so no two grains overlap and none
 /// touches a wall. Throws std::invalid_argument if the grains do not fit in the cell.
 PlacedGrains place_grains_on_lattice(const PlacementRequest& request, std::mt19937_64& rng);
+
+/// The grains of row-major host arrays (position N×2, diameter N), e.g. of a snapshot or a
+/// checkpoint.
+PlacedGrains placed_grains(const std::vector<Real>& position_m, const std::vector<Real>& diameter_m);
 
 /// Lattice rows that `count` grains of largest diameter `max_d` need in a cell `width_m` wide.
 long lattice_rows_needed(long count, double width_m, double max_diameter_m, double spacing_factor);

@@ -33,16 +33,6 @@ SimulationPhysics settling_physics(const Scene& scene) {
   return p;
 }
 
-PlacedGrains grains_of(const SimulationSnapshot& s) {
-  PlacedGrains g;
-  for (std::size_t i = 0; i < s.diameter_m.size(); ++i) {
-    g.x_m.push_back(s.position_m[2 * i]);
-    g.y_m.push_back(s.position_m[2 * i + 1]);
-    g.diameter_m.push_back(s.diameter_m[i]);
-  }
-  return g;
-}
-
 }  // namespace
 
 template <class ExecSpace>
@@ -85,7 +75,8 @@ PackingResult make_packing(const Scene& scene, const PackingProgress& progress) 
   }
   result.settle_time_s = sim.time_s();
   result.steps = sim.step();
-  result.grains = grains_of(sim.snapshot());
+  const SimulationSnapshot settled = sim.snapshot();
+  result.grains = placed_grains(settled.position_m, settled.diameter_m);
   return result;
 }
 

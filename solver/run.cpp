@@ -62,16 +62,6 @@ void refuse_to_overwrite(const std::string& path, bool force) {
   if (!force && fs::exists(path)) throw FileError(path + ": exists; use --force to overwrite it (nothing was changed)");
 }
 
-PlacedGrains grains_of(const CheckpointState& c) {
-  PlacedGrains g;
-  for (std::size_t i = 0; i < c.grain_count(); ++i) {
-    g.x_m.push_back(c.position_m[2 * i]);
-    g.y_m.push_back(c.position_m[2 * i + 1]);
-    g.diameter_m.push_back(c.diameter_m[i]);
-  }
-  return g;
-}
-
 /// A packing file is a checkpoint at t = 0 of grains at rest. It must fit the scene it is used in.
 PlacedGrains load_packing(const std::string& path, const Scene& scene) {
   const CheckpointState c = read_checkpoint(path);
@@ -82,7 +72,7 @@ PlacedGrains load_packing(const std::string& path, const Scene& scene) {
     throw FileError(path +
                     ": the packing was made for another cell or other grains (cell, count, diameter and "
                     "polydispersity must match the scene)");
-  return grains_of(c);
+  return placed_grains(c.position_m, c.diameter_m);
 }
 
 PlacedGrains settle_packing(const Scene& scene) {
