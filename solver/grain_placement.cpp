@@ -45,6 +45,16 @@ PlacedGrains placed_grains(const std::vector<Real>& position_m, const std::vecto
   return g;
 }
 
+GrainRows grain_rows(const PlacedGrains& grains) {
+  GrainRows rows;
+  for (std::size_t i = 0; i < grains.diameter_m.size(); ++i) {
+    rows.position_m.push_back(Real(grains.x_m[i]));
+    rows.position_m.push_back(Real(grains.y_m[i]));
+    rows.diameter_m.push_back(Real(grains.diameter_m[i]));
+  }
+  return rows;
+}
+
 PlacedGrains place_grains_on_lattice(const PlacementRequest& r, std::mt19937_64& rng) {
   const double max_d = r.mean_diameter_m * (1.0 + r.polydispersity);
   const Lattice l = lattice_for(r.width_m, max_d, r.spacing_factor);

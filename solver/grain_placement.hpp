@@ -33,6 +33,12 @@ PlacedGrains place_grains_on_lattice(const PlacementRequest& request, std::mt199
 /// checkpoint.
 PlacedGrains placed_grains(const std::vector<Real>& position_m, const std::vector<Real>& diameter_m);
 
+/// The inverse of placed_grains: row-major position (N×2) and diameter (N) arrays.
+struct GrainRows {
+  std::vector<Real> position_m, diameter_m;
+};
+GrainRows grain_rows(const PlacedGrains& grains);
+
 /// Lattice rows that `count` grains of largest diameter `max_d` need in a cell `width_m` wide.
 long lattice_rows_needed(long count, double width_m, double max_diameter_m, double spacing_factor);
 

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <iostream>
 #include <memory>
 #include <optional>
+#include <utility>
 
 #include "solver/analysis_field.hpp"
 #include "solver/build_info.hpp"
@@ -93,16 +93,12 @@ PlacedGrains settle_packing(const Scene& scene) {
 
 void save_packing(const std::string& path, const Scene& scene, const PlacedGrains& g, bool force) {
   refuse_to_overwrite(path, force);
-  CheckpointState c;
-  for (std::size_t i = 0; i < g.diameter_m.size(); ++i) {
-    c.position_m.push_back(Real(g.x_m[i]));
-    c.position_m.push_back(Real(g.y_m[i]));
-    c.diameter_m.push_back(Real(g.diameter_m[i]));
-  }
-  c.velocity_mps.assign(c.position_m.size(), Real(0));
-  c.rng_state = {scene.grains.seed};
-  c.scene_toml = to_toml(scene);
-  write_checkpoint(path, c);
+  GrainRows rows = grain_rows(g);
+  SimulationSnapshot at_rest;  // t = 0, no contacts, no gas fields
+  at_rest.velocity_mps.assign(rows.position_m.size(), Real(0));
+  at_rest.position_m = std::move(rows.position_m);
+  at_rest.diameter_m = std::move(rows.diameter_m);
+  write_checkpoint(path, checkpoint_of(at_rest, NodeGrid{}, scene));
   std::fprintf(stderr, "packing: saved to %s\n", path.c_str());
 }
 

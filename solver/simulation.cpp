@@ -107,16 +107,10 @@ Simulation<ExecSpace>::Simulation(const Scene& scene, const SimulationPhysics& p
       contacts_(contact_settings(scene, placed.diameter_m)),
       dt_control_(scene.time, diameter_range(placed.diameter_m).first),
       timer_(phase_names) {
-  const std::size_t n = placed.diameter_m.size();
-  allocate_grains(n);
-  std::vector<Real> position(2 * n), diameter(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    position[2 * i] = Real(placed.x_m[i]);
-    position[2 * i + 1] = Real(placed.y_m[i]);
-    diameter[i] = Real(placed.diameter_m[i]);
-  }
-  from_host_rows(grains_.position_m, position);
-  from_host_rows(grains_.diameter_m, diameter);
+  const GrainRows rows = grain_rows(placed);
+  allocate_grains(rows.diameter_m.size());
+  from_host_rows(grains_.position_m, rows.position_m);
+  from_host_rows(grains_.diameter_m, rows.diameter_m);
   set_mass_properties<ExecSpace>(grains_, scene.grains.density_kg_m3);
   Kokkos::deep_copy(grains_.velocity_mps, Real(0));
   if (physics.gas_enabled)
