@@ -47,8 +47,9 @@ PackingResult make_packing(const Scene& scene, const PackingProgress& progress) 
   Simulation<ExecSpace> sim(scene, settling_physics(scene), loose);
   PackingResult result;
   const auto energy_mgd = [&] { return sim.kinetic_energy_J() / energy_unit_J; };
+  StepReport last_step;
   const auto run_interval = [&] {
-    for (int s = 0; s < energy_check_interval; ++s) sim.advance();
+    for (int s = 0; s < energy_check_interval; ++s) last_step = sim.advance();
   };
   // Fall: until the grains have landed, i.e. their energy, having risen, drops below a tenth of
   // its peak.
@@ -57,7 +58,7 @@ PackingResult make_packing(const Scene& scene, const PackingProgress& progress) 
     run_interval();
     const double e = energy_mgd();
     result.final_energy_mgd = e;
-    if (progress) progress(sim.step(), sim.time_s(), e);
+    if (progress) progress(last_step, e);
     peak = std::max(peak, e);
     if (e < 0.1 * peak) break;
   }
@@ -67,7 +68,7 @@ PackingResult make_packing(const Scene& scene, const PackingProgress& progress) 
     sim.stop_grains();
     run_interval();
     result.final_energy_mgd = energy_mgd();
-    if (progress) progress(sim.step(), sim.time_s(), result.final_energy_mgd);
+    if (progress) progress(last_step, result.final_energy_mgd);
     if (result.final_energy_mgd < scene.packing.settled_kinetic_energy_mgd) {
       result.settled = true;
       break;

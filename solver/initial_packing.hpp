@@ -12,6 +12,7 @@
 
 #include "solver/grain_placement.hpp"
 #include "solver/scene.hpp"
+#include "solver/simulation.hpp"
 
 namespace grt {
 
@@ -23,8 +24,9 @@ struct PackingResult {
   bool settled = false;           ///< below the threshold before packing.max_time_s
 };
 
-/// Called every few steps while settling (for progress): steps done, simulated time, energy in m̄ g d̄.
-using PackingProgress = std::function<void(long step, double time_s, double energy_mgd)>;
+/// Called every few steps while settling (for progress): the last step's report and the mean
+/// kinetic energy per grain in m̄ g d̄.
+using PackingProgress = std::function<void(const StepReport& last_step, double energy_mgd)>;
 
 /// Places and settles the grains of `scene` (seeded by grains.seed: reproducible).
 template <class ExecSpace>

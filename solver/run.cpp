@@ -79,10 +79,10 @@ PlacedGrains settle_packing(const Scene& scene) {
   std::fprintf(stderr, "packing: settling %lld grains against the top wall (gas off, gravity reversed)\n",
                static_cast<long long>(resolved_grain_count(scene)));
   Progress progress(stderr, 0.0, scene.packing.max_time_s);
-  const PackingResult packing = make_packing<Space>(scene, [&](long step, double time_s, double energy_mgd) {
+  const PackingResult packing = make_packing<Space>(scene, [&](const StepReport& r, double energy_mgd) {
     char extra[64];
     std::snprintf(extra, sizeof extra, "E = %.2e m g d per grain", energy_mgd);
-    progress.update({step, time_s, 0.0, resolved_grain_count(scene), 0, 0, extra});
+    progress.update({r.step, r.time_s, r.dt_s, resolved_grain_count(scene), r.contacts.iterations, 0, extra});
   });
   progress.finish();
   std::fprintf(stderr, "packing: %s after %.4f s simulated (%ld steps, %.1f s wall), E = %.2e m g d per grain\n",
