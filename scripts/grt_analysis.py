@@ -165,3 +165,12 @@ def _why_analysis_is_not_of_the_frames(f, frame_time_s, threshold):
 
 def _text(value):
     return value.decode() if isinstance(value, bytes) else str(value)
+
+
+def onset_time_s(time_s, interface_height_m, amplitude_m):
+    """The first time the interface's RMS deviation from its mean height reaches amplitude_m
+    (fingers have formed), or NaN if it never does. interface_height_m: (times, nx)."""
+    heights = np.asarray(interface_height_m, dtype=float)
+    rms = np.sqrt(np.mean((heights - heights.mean(axis=-1, keepdims=True)) ** 2, axis=-1))
+    reached = np.nonzero(rms >= amplitude_m)[0]
+    return float(time_s[reached[0]]) if reached.size else float("nan")

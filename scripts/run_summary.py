@@ -1,0 +1,79 @@
+#!/usr/bin/python3
+"""A markdown table of the paper's measures for grt-kokkos runs (docs/validation.md): the
+fingers' onset time, <k> and sigma_k at a few times, d<k>, the run's steps and duration, and how
+well the closed cell kept its gas.
+
+    scripts/run_summary.py run_a.h5 run_b.h5 ... [--times 0.05 0.1 0.2 0.3]
+
+Onset: the first frame at which the interface's RMS deviation from its mean height reaches one
+node spacing of the grid (2.5 d by default), the smallest finger the solid fraction resolves.
+"""
+
+import argparse
+
+import grt_analysis
+import h5py
+import numpy as np
+from grt_plots import PER_MM
+
+
+def value_at(time_s, values, t):
+    """The value of the frame nearest to t, NaN if t is outside the run."""
+    if t > time_s[-1] + 1e-9:
+        return float("nan")
+    return float(values[np.argmin(np.abs(time_s - t))])
+
+
+def gas_content_drift(f, run):
+    """The largest |G(t)/G(0) - 1| over the frames, G = sum of (1 - rho) P A over the nodes with
+    A the node's control area (halved on walls, quartered in corners): the closed cell's gas
+    content as the solver conserves it (DESIGN.md §1). NaN without pressure frames."""
+    if "fields/pressure" not in f:
+        return float("nan")
+    area = np.full((run.ny, run.nx), run.dx_m * run.dy_m)
+    area[[0, -1], :] *= 0.5
+    area[:, [0, -1]] *= 0.5
+    pressure, rho = f["fields/pressure"], f["fields/solid_fraction"]
+    content = np.array([np.sum((1.0 - rho[t]) * pressure[t] * area) for t in range(pressure.shape[0])])
+    return float(np.max(np.abs(content / content[0] - 1.0)))
+
+
+def summary(path, times):
+    run = grt_analysis.Run(path)
+    with h5py.File(path, "r") as f:
+        steps = int(f["stats/step"].shape[0]) if "stats/step" in f else 0
+        drift = gas_content_drift(f, run)
+    row = {
+        "d (µm)": f"{run.grain_diameter_m * 1e6:.0f}",
+        "cell (mm)": f"{run.width_m * 1e3:.1f} × {run.height_m * 1e3:.1f}",
+        "t end (s)": f"{run.time_s[-1]:.3f}",
+        "steps": str(steps),
+        "onset (s)": f"{grt_analysis.onset_time_s(run.time_s, run.interface_height_m, run.dx_m):.3f}",
+        "gas content drift": f"{drift:.1e}",
+    }
+    for t in times:
+        k = value_at(run.time_s, run.mean_k_per_m, t)
+        row[f"⟨k⟩ {t:g} s (1/mm)"] = f"{k * PER_MM:.3f}"
+        row[f"σ_k {t:g} s (1/mm)"] = f"{value_at(run.time_s, run.sigma_k_per_m, t) * PER_MM:.3f}"
+        row[f"d⟨k⟩ {t:g} s"] = f"{k * run.grain_diameter_m:.4f}"
+    return row
+
+
+def markdown(rows):
+    header = list(rows[0])
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(r[h] for h in header) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("runs", nargs="+", help="grt-kokkos HDF5 output files")
+    parser.add_argument("--times", type=float, nargs="+", default=[0.05, 0.1, 0.2, 0.3],
+                        help="times at which <k> and sigma_k are reported (s)")
+    args = parser.parse_args()
+    print(markdown([summary(path, args.times) for path in args.runs]))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,60 @@
+#!/usr/bin/python3
+"""The paper's scale series (Fig. 4a; docs/validation.md): the seven glass scenes of
+scenes/scale-series/, d = 70…490 µm, run and analysed, then the d<k> collapse plotted.
+
+    scripts/scale_series.py --grt build/release/bin/grt-kokkos --out-dir /tmp/scale [--shrink 4]
+
+--shrink s runs every scene with its lengths divided by s and its grain count by s², so the
+ratios that matter (cell and packing in grain diameters) stay those of the paper while the
+cost drops by ~s²; --shrink 1 is the paper's size (80 000 grains each). Frames every 2 ms,
+the paper's camera. Runs already done are not repeated (scripts/grt_runs.py).
+"""
+
+import argparse
+import glob
+import os
+import tomllib
+
+import collapse
+import grt_analysis
+import grt_runs
+import run_summary
+
+SCENE_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scenes", "scale-series")
+
+
+def shrunk_settings(scene_path, shrink):
+    with open(scene_path, "rb") as f:
+        scene = tomllib.load(f)
+    return {
+        "cell.width_m": f"{scene['cell']['width_m'] / shrink:.6g}",
+        "cell.height_m": f"{scene['cell']['height_m'] / shrink:.6g}",
+        "grains.count": str(round(scene["grains"]["count"] / shrink**2)),
+        "output.frame_interval_s": "0.002",
+    }
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--grt", default="build/release/bin/grt-kokkos", help="the grt-kokkos program")
+    parser.add_argument("--out-dir", required=True, help="where runs, table and plot go")
+    parser.add_argument("--shrink", type=float, default=4.0, help="divide lengths by this, counts by its square")
+    parser.add_argument("--end-s", type=float, default=None, help="simulated time (default: the scenes' 0.3 s)")
+    args = parser.parse_args()
+    os.makedirs(args.out_dir, exist_ok=True)
+
+    paths = []
+    for scene in sorted(glob.glob(os.path.join(SCENE_DIR, "glass-*um.toml"))):
+        settings = shrunk_settings(scene, args.shrink)
+        if args.end_s is not None:
+            settings["time.end_s"] = str(args.end_s)
+        path = os.path.join(args.out_dir, os.path.basename(scene).replace(".toml", ".h5"))
+        grt_runs.timed_run([args.grt, "run", scene] + grt_runs.settings_arguments(settings), path)
+        paths.append(path)
+
+    print(run_summary.markdown([run_summary.summary(p, [0.05, 0.1, 0.2, 0.3]) for p in paths]))
+    collapse.collapse([grt_analysis.Run(p) for p in paths], os.path.join(args.out_dir, "collapse.png"))
+
+
+if __name__ == "__main__":
+    main()
