@@ -25,9 +25,14 @@ def value_at(time_s, values, t):
 
 
 def gas_content_drift(f, run):
-    """The largest |G(t)/G(0) - 1| over the frames, G = sum of (1 - rho) P A over the nodes with
-    A the node's control area (halved on walls, quartered in corners): the closed cell's gas
-    content as the solver conserves it (DESIGN.md §1). NaN without pressure frames."""
+    """The largest |G(t)/G(0) - 1| of the closed cell's gas content G = sum of (1 - rho) P A
+    (DESIGN.md §1): from /stats/gas_content_Pa_m2, the solver's own value after every step, or
+    else from the frames, with A the node's control area (halved on walls, quartered in
+    corners); a frame's rho is smoothed after the step's move, one step ahead of its P, so that
+    estimate carries an error of the order of one step's change. NaN without the gas."""
+    if "stats/gas_content_Pa_m2" in f:
+        content = np.asarray(f["stats/gas_content_Pa_m2"][...], dtype=float)
+        return float(np.max(np.abs(content / content[0] - 1.0))) if np.isfinite(content[0]) else float("nan")
     if "fields/pressure" not in f:
         return float("nan")
     area = np.full((run.ny, run.nx), run.dx_m * run.dy_m)

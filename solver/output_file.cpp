@@ -144,7 +144,7 @@ AnalysisRecord analysis_record(double time_s, std::int64_t step, const FrameAnal
 /// /stats rows not yet in the file, one vector per column.
 struct OutputFile::StatsColumns {
   std::vector<std::int64_t> step;
-  std::vector<double> time_s, dt_s, contact_residual, pressure_residual;
+  std::vector<double> time_s, dt_s, contact_residual, pressure_residual, max_overlap_m, gas_content_Pa_m2;
   std::vector<std::int32_t> contact_iterations, pressure_iterations;
   std::vector<double> phase_wall_time_s;  // rows × phases
 
@@ -245,6 +245,11 @@ void OutputFile::write_header(const OutputSetup& setup) {
                           "largest relative impulse change of the last contact sweep, (step)");
   datasets.create<std::int32_t>("/stats/pressure_iterations", {}, "1", "pressure solver iterations, (step)");
   datasets.create<double>("/stats/pressure_residual", {}, "1", "pressure solver residual, (step)");
+  datasets.create<double>("/stats/max_overlap_m", {}, "m",
+                          "largest overlap of two grains or a grain and a wall, (step)");
+  datasets.create<double>("/stats/gas_content_Pa_m2", {}, "Pa m2",
+                          "gas content sum of porosity x pressure x control area, conserved in the closed cell; "
+                          "NaN with the gas off, (step)");
   if (phase_count_ > 0) {
     datasets.create<double>("/stats/phase_wall_time_s", {phase_count_}, "s",
                             "wall time of each phase of the step, (step, phase); phases in attribute 'phases'");
@@ -287,6 +292,8 @@ void OutputFile::append_step_stats(const StepStats& stats) {
   rows.contact_residual.push_back(stats.contact_residual);
   rows.pressure_iterations.push_back(stats.pressure_iterations);
   rows.pressure_residual.push_back(stats.pressure_residual);
+  rows.max_overlap_m.push_back(stats.max_overlap_m);
+  rows.gas_content_Pa_m2.push_back(stats.gas_content_Pa_m2);
   if (phases != 0)
     rows.phase_wall_time_s.insert(rows.phase_wall_time_s.end(), stats.phase_wall_time_s.begin(),
                                   stats.phase_wall_time_s.end());
@@ -306,6 +313,8 @@ void OutputFile::write_pending_stats() {
   datasets.append("/stats/contact_residual", rows.contact_residual.data(), count);
   datasets.append("/stats/pressure_iterations", rows.pressure_iterations.data(), count);
   datasets.append("/stats/pressure_residual", rows.pressure_residual.data(), count);
+  datasets.append("/stats/max_overlap_m", rows.max_overlap_m.data(), count);
+  datasets.append("/stats/gas_content_Pa_m2", rows.gas_content_Pa_m2.data(), count);
   if (phase_count_ > 0) datasets.append("/stats/phase_wall_time_s", rows.phase_wall_time_s.data(), count);
   rows.clear();
 }

@@ -5,6 +5,7 @@
 // time loop copies device data into host arrays and hands them over as ArrayRef.
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -86,6 +87,8 @@ struct StepStats {
   double contact_residual = 0.0;  ///< largest relative impulse change of the last sweep
   std::int32_t pressure_iterations = 0;
   double pressure_residual = 0.0;
+  double max_overlap_m = 0.0;  ///< largest grain–grain or grain–wall overlap
+  double gas_content_Pa_m2 = std::numeric_limits<double>::quiet_NaN();  ///< Σ φ P A after the step; NaN with gas off
   std::vector<double> phase_wall_time_s;  ///< one per OutputSetup::phase_names, or empty (stored as NaN)
 };
 

@@ -170,6 +170,8 @@ class Run {
     stats.contact_residual = r.contacts.relative_impulse_change;
     stats.pressure_iterations = r.pressure.iterations;
     stats.pressure_residual = r.pressure.relative_residual;
+    stats.max_overlap_m = r.max_overlap_m;
+    if (const auto* gas = sim_->gas()) stats.gas_content_Pa_m2 = gas->gas_content();
     output_->append_step_stats(stats);
     if (frames_.due(r.time_s)) write_frame();
     if (analysis_cadence_.due(r.time_s)) analyze();

@@ -120,6 +120,8 @@ grt::StepStats sample_stats(int step, std::size_t phases) {
   s.contact_residual = 1e-7 / (step + 1);
   s.pressure_iterations = 3 * step;
   s.pressure_residual = 1e-10 * step;
+  s.max_overlap_m = 1e-9 * step;
+  s.gas_content_Pa_m2 = 17.0 + 1e-12 * step;
   for (std::size_t p = 0; p < phases; ++p) s.phase_wall_time_s.push_back(1e-3 * (p + 1) + 1e-6 * step);
   return s;
 }
@@ -249,6 +251,8 @@ TEST(OutputFile, WritesOneStatsRowPerStep) {
   const auto contact_residual = file.read<double>("/stats/contact_residual");
   const auto pressure_iterations = file.read<std::int32_t>("/stats/pressure_iterations");
   const auto pressure_residual = file.read<double>("/stats/pressure_residual");
+  const auto max_overlap = file.read<double>("/stats/max_overlap_m");
+  const auto gas_content = file.read<double>("/stats/gas_content_Pa_m2");
   const auto phase_times = file.read<double>("/stats/phase_wall_time_s");
   for (int s = 0; s < 6; ++s) {
     const auto expected = sample_stats(s, 3);
@@ -259,6 +263,8 @@ TEST(OutputFile, WritesOneStatsRowPerStep) {
     EXPECT_EQ(contact_residual[s], expected.contact_residual);
     EXPECT_EQ(pressure_iterations[s], expected.pressure_iterations);
     EXPECT_EQ(pressure_residual[s], expected.pressure_residual);
+    EXPECT_EQ(max_overlap[s], expected.max_overlap_m);
+    EXPECT_EQ(gas_content[s], expected.gas_content_Pa_m2);
     for (int p = 0; p < 3; ++p) EXPECT_EQ(phase_times[3 * s + p], expected.phase_wall_time_s[p]);
   }
 }
