@@ -8,23 +8,17 @@
 #include <cstdio>
 
 #include "backends.hpp"
+#include "small_scenes.hpp"
 #include "solver/initial_packing.hpp"
 #include "solver/simulation.hpp"
 #include "solver/simulation_checkpoint.hpp"
 
 namespace {
 
-// A 3 mm x 4 mm cell with 150 grains of 140 um, about 20 grains across and 7 rows deep: a real
-// packing that settles in 20 ms. The physics tests run on Serial (one thread, no launch
-// overhead on a busy machine); the determinism test compares it with the default space.
+// The physics tests run on Serial (one thread, no launch overhead on a busy machine); the
+// determinism test compares it with the default space.
 using Space = grt::test::SerialSpace;
-
-grt::Scene small_scene(std::vector<std::string> extra = {}) {
-  std::vector<std::string> overrides = {"cell.width_m=0.003", "cell.height_m=0.004", "grains.count=150",
-                                        "packing.max_time_s=0.02", "time.end_s=0.01"};
-  overrides.insert(overrides.end(), extra.begin(), extra.end());
-  return grt::default_scene(overrides);
-}
+using grt::test::small_scene;
 
 const grt::PlacedGrains& settled_grains() {
   static const grt::PackingResult packing = grt::make_packing<Space>(small_scene());
