@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "kernels/time_integration.hpp"
 #include "solver/execution_spaces.hpp"
@@ -84,6 +85,16 @@ GasStageSettings gas_settings(const Scene& scene, double min_diameter_m) {
   return s;
 }
 
+/// Gas fields restored onto another grid would be read out of bounds or misplaced.
+void require_gas_fields_fit(const SimulationSnapshot& s, const NodeGrid& grid) {
+  const auto nodes = std::size_t(grid.node_count());
+  if (s.overpressure_Pa.size() == nodes && s.solid_fraction.size() == nodes) return;
+  throw std::invalid_argument("snapshot: gas fields of " + std::to_string(s.overpressure_Pa.size()) + " and " +
+                              std::to_string(s.solid_fraction.size()) + " values do not fit the scene's grid of " +
+                              std::to_string(grid.nx) + " x " + std::to_string(grid.ny) +
+                              " nodes (cell or gas.grid_spacing_d changed since the snapshot?)");
+}
+
 }  // namespace
 
 SimulationError::SimulationError(long step, double time_s, std::string quantity, const std::string& detail)
@@ -137,13 +148,20 @@ Simulation<ExecSpace>::Simulation(const Scene& scene, const SimulationPhysics& p
   contacts_.restore(s.contacts);
   if (physics.gas_enabled) {
     gas_ = std::make_unique<GasStage<ExecSpace>>(gas_settings(scene, diameter_range(s.diameter_m).first));
-    const NodeGrid& grid = gas_->grid();
-    NodeFieldDouble<Mem> overpressure("restored_overpressure", grid.ny, grid.nx);
-    NodeField<Mem> solid_fraction("restored_solid_fraction", grid.ny, grid.nx);
-    from_host_rows(overpressure, s.overpressure_Pa);
-    from_host_rows(solid_fraction, s.solid_fraction);
-    gas_->restore(overpressure, solid_fraction);
+    // A snapshot of a run with the gas off has no gas fields: the gas starts at P₀, as from rest.
+    if (!s.overpressure_Pa.empty() || !s.solid_fraction.empty()) restore_gas(s);
   }
+}
+
+template <class ExecSpace>
+void Simulation<ExecSpace>::restore_gas(const SimulationSnapshot& s) {
+  const NodeGrid& grid = gas_->grid();
+  require_gas_fields_fit(s, grid);
+  NodeFieldDouble<Mem> overpressure("restored_overpressure", grid.ny, grid.nx);
+  NodeField<Mem> solid_fraction("restored_solid_fraction", grid.ny, grid.nx);
+  from_host_rows(overpressure, s.overpressure_Pa);
+  from_host_rows(solid_fraction, s.solid_fraction);
+  gas_->restore(overpressure, solid_fraction);
 }
 
 template <class ExecSpace>

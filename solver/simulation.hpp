@@ -87,7 +87,9 @@ class Simulation {
 
   /// Starts at t = 0 from `grains` at rest, the gas at P₀.
   Simulation(const Scene& scene, const SimulationPhysics& physics, const PlacedGrains& grains);
-  /// Continues from a snapshot of the same scene.
+  /// Continues from a snapshot of the same scene. With the gas on, a snapshot without gas fields
+  /// (of a run with the gas off) continues with the gas at P₀; gas fields that do not fit the
+  /// scene's node grid throw std::invalid_argument.
   Simulation(const Scene& scene, const SimulationPhysics& physics, const SimulationSnapshot& snapshot);
   ~Simulation();
   Simulation(const Simulation&) = delete;
@@ -113,6 +115,7 @@ class Simulation {
  private:
   void check(const StepReport& report) const;
   void allocate_grains(std::size_t n);
+  void restore_gas(const SimulationSnapshot& snapshot);
 
   Scene scene_;
   SimulationPhysics physics_;

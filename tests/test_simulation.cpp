@@ -1,11 +1,14 @@
 // The coupled time step on small scenes: a settled packing, gas conservation over a coupled
 // run in a closed cell, grains inside the cell with bounded overlap, gas off => no gas work,
-// bit-identical restarts from a snapshot, and bitwise agreement of Serial and the default space.
+// bit-identical restarts from a snapshot, a dry snapshot continued with the gas on, and bitwise
+// agreement of Serial and the default space.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
+#include <string>
 
 #include "backends.hpp"
 #include "small_scenes.hpp"
@@ -130,6 +133,34 @@ TEST(Simulation, RestartFromCheckpointFileIsBitIdentical) {
   EXPECT_EQ(a.position_m, b.position_m);
   EXPECT_EQ(a.velocity_mps, b.velocity_mps);
   EXPECT_EQ(a.overpressure_Pa, b.overpressure_Pa);
+}
+
+TEST(Simulation, GasOffSnapshotContinuesWithTheGasAtAmbientPressure) {
+  // A dry run's snapshot has no gas fields; continued with the gas on (a restart with
+  // --set gas.enabled=true), the gas starts at P0 and conserves its content from there.
+  const grt::Scene scene = small_scene({"pressure.tolerance=1e-12"});
+  grt::Simulation<Space> dry(scene, {false, 0.0, -9.81}, settled_grains());
+  for (int s = 0; s < 20; ++s) dry.advance();
+  grt::Simulation<Space> wet(scene, grt::SimulationPhysics::of(scene), dry.snapshot());
+  ASSERT_NE(wet.gas(), nullptr);
+  EXPECT_EQ(grt::test::max_abs_overpressure_Pa(wet.snapshot()), 0.0);
+  wet.advance();
+  const double initial = wet.gas()->gas_content();
+  for (int s = 0; s < 20; ++s) wet.advance();
+  EXPECT_NEAR(wet.gas()->gas_content() / initial, 1.0, 1e-9);
+  EXPECT_GT(grt::test::max_abs_overpressure_Pa(wet.snapshot()), 0.0);  // the falling grains press the gas
+}
+
+TEST(Simulation, SnapshotOfAnotherGridIsAClearError) {
+  grt::Simulation<Space> sim(small_scene(), grt::SimulationPhysics::of(small_scene()), settled_grains());
+  sim.advance();
+  const grt::Scene finer = small_scene({"gas.grid_spacing_d=2"});
+  try {
+    grt::Simulation<Space> restarted(finer, grt::SimulationPhysics::of(finer), sim.snapshot());
+    FAIL() << "restored gas fields onto another grid";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("do not fit the scene's grid"), std::string::npos) << e.what();
+  }
 }
 
 TEST(SimulationDeterminism, SerialAndDefaultSpaceAgreeBitwise) {
