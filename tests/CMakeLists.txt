@@ -35,3 +35,4 @@ grt_add_test(test_output test_output.cpp test_analyze.cpp)
 target_compile_definitions(test_output PRIVATE GRT_TEST_PYTHON="${GRT_TEST_PYTHON}"
                                                GRT_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 grt_add_test(test_physics test_physics_checks.cpp)
+grt_add_test(test_stability test_stability.cpp)
