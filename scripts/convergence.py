@@ -1,19 +1,23 @@
 #!/usr/bin/python3
 """Run time against error at the scene level (docs/validation.md): the built-in scene is run
-from one saved packing with one numerical setting changed at a time, and each run's <k>(t) is
-compared with a tight reference run. Writes a CSV table and a PNG of CPU time against error.
+from one saved packing with one numerical setting changed at a time, and each run is compared
+with a tight reference run. Writes a CSV table and a PNG of CPU time against error.
 
     scripts/convergence.py --grt build/release/bin/grt-kokkos --out-dir /tmp/convergence
 
-Every run uses one thread (OMP_NUM_THREADS=1) and is timed by the CPU time the process used,
-which is the wall time of that run on one otherwise idle core, whatever else the machine does.
-Runs whose output already exists are not repeated, so an interrupted study resumes.
+Every run uses one thread and is timed by its CPU time (scripts/grt_runs.py); runs already done
+are not repeated, so an interrupted study resumes.
 
-Error of a run: the RMS over the analysed times t >= --from-s of <k>(t)/<k>_ref(t) - 1. The
-fall of the packing (the mean interface height) is compared the same way, as a quantity that
-the chaos of the instability does not scramble. A second reference with another packing seed
-(at the defaults, against the default run) measures how far two statistically equivalent runs
-differ: errors below that are noise.
+Measures, all from the grains of the output frames, so that every run is analysed alike:
+- <k>(t) of rho smoothed from the grains onto the reference's grid (a run on another grid is
+  not measured on its own grid, whose spacing would change <k> by itself), as the RMS over the
+  frames of <k>/<k>_ref - 1 in two windows: before --chaos-s, while runs still follow the same
+  fingers, and after it, when the instability has amplified every difference into other
+  fingers and only the statistics can agree;
+- the fall of the grains' centre of mass, RMS of fall/fall_ref - 1 over t >= --from-s: a bulk
+  quantity the chaos does not scramble.
+The default scene from another packing seed (against the default run) measures how far two
+statistically equivalent runs differ: errors near it are noise, not error.
 """
 
 import argparse
@@ -22,11 +26,13 @@ import os
 
 import grt_analysis
 import grt_runs
+import h5py
 import numpy as np
 from grt_plots import plt, save
 
 REFERENCE = {
     "time.max_displacement_d": "0.05",
+    "time.dt_max_s": "5e-5",
     "contacts.tolerance": "1e-4",
     "contacts.max_iterations": "400",
     "pressure.tolerance": "1e-12",
@@ -35,17 +41,18 @@ REFERENCE = {
 # (setting, the values tried); the default of each is among them, "default" marks it.
 SWEEPS = [
     ("time.max_displacement_d", ["0.4", "0.2", "0.1", "0.05"], "0.1"),
+    ("time.dt_max_s", ["4e-4", "2e-4", "1e-4", "5e-5"], "1e-4"),
     ("contacts.tolerance", ["1e-2", "1e-3", "1e-4"], "1e-3"),
     ("contacts.max_iterations", ["10", "20", "50", "200"], "50"),
     ("pressure.tolerance", ["1e-3", "1e-5", "1e-8", "1e-11"], "1e-8"),
-    ("gas.grid_spacing_d", ["4", "3", "2.5", "2"], "2.5"),
+    ("gas.grid_spacing_d", ["4", "3", "2.5", "2", "1.5"], "2.5"),
 ]
 
 
 def run_name(settings):
     if not settings:
         return "default"
-    return "_".join(f"{key.split('.')[-1]}={value}" for key, value in sorted(settings.items()))
+    return "_".join(f"{key}={value}" for key, value in sorted(settings.items()))
 
 
 def run(grt, packing, out_dir, name, settings):
@@ -54,32 +61,57 @@ def run(grt, packing, out_dir, name, settings):
     return path, grt_runs.timed_run([grt, "run", "--packing", packing] + grt_runs.settings_arguments(settings), path)
 
 
-def series(path):
-    """(t, <k>, mean interface height) at the run's analysis times."""
-    r = grt_analysis.Run(path)
-    return r.time_s, r.mean_k_per_m, r.interface_height_m.mean(axis=-1)
+class Measures:
+    """<k>(t) on a given grid and the centre-of-mass fall of one run, at its frames."""
+
+    def __init__(self, path, grid=None):
+        with h5py.File(path, "r") as f:
+            g = f["grid"].attrs
+            self.grid = grid or (int(g["nx"]), int(g["ny"]), float(g["dx_m"]), float(g["dy_m"]))
+            mean_diameter_m = float(f.attrs["grain_diameter_m"])
+            self.time_s = np.asarray(f["time"][...], dtype=float)
+            diameter_m = f["particles/diameter"][...]
+            positions = f["particles/position"]
+            heights, self.mean_k = [], []
+            for frame in range(self.time_s.size):
+                xy = positions[frame]
+                heights.append(float(np.mean(xy[:, 1])))
+                rho = grt_analysis.solid_fraction_of_grains(xy, diameter_m, *self.grid, mean_diameter_m)
+                self.mean_k.append(grt_analysis.mean_k_of_field(rho, self.grid[2])[0])
+        self.fall_m = heights[0] - np.asarray(heights)
+        self.mean_k = np.asarray(self.mean_k)
 
 
-def relative_rms(t, values, t_ref, reference, from_s):
-    """RMS of values/reference - 1 over the reference's times >= from_s, values interpolated."""
-    keep = t_ref >= from_s
+def relative_rms(t, values, t_ref, reference, window):
+    """RMS of values/reference - 1 over the reference's times in [window), values interpolated."""
+    keep = (t_ref >= window[0]) & (t_ref < window[1])
     on_reference_times = np.interp(t_ref[keep], t, values)
     return float(np.sqrt(np.mean((on_reference_times / reference[keep] - 1.0) ** 2)))
 
 
+def errors(run, reference, args):
+    early, late, fall = (args.from_s, args.chaos_s), (args.chaos_s, np.inf), (args.from_s, np.inf)
+    return dict(error_k_early=relative_rms(run.time_s, run.mean_k, reference.time_s, reference.mean_k, early),
+                error_k_late=relative_rms(run.time_s, run.mean_k, reference.time_s, reference.mean_k, late),
+                error_fall=relative_rms(run.time_s, run.fall_m, reference.time_s, reference.fall_m, fall))
+
+
 def plot(rows, noise, path):
-    fig, ax = plt.subplots(figsize=(6.4, 4.8), constrained_layout=True)
-    for setting in dict.fromkeys(r["setting"] for r in rows if r["setting"] not in ("reference", "seed")):
-        mine = [r for r in rows if r["setting"] == setting]
-        ax.plot([r["cpu_s"] for r in mine], [r["error_k"] for r in mine], "o-", label=setting)
-        for r in mine:
-            ax.annotate(r["value"], (r["cpu_s"], r["error_k"]), fontsize=6, xytext=(3, 3),
-                        textcoords="offset points")
-    ax.axhline(noise, color="grey", ls="--", lw=1, label="another packing seed (noise)")
-    ax.set(xscale="log", yscale="log", xlabel="CPU time of the run, one thread (s)",
-           ylabel=r"RMS relative error of $\langle k\rangle(t)$",
-           title="Built-in scene: run time against error")
-    ax.legend(fontsize=7)
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4.4), constrained_layout=True, sharex=True)
+    measures = [("error_k_early", r"$\langle k\rangle$ before the chaos"),
+                ("error_k_late", r"$\langle k\rangle$ after it"), ("error_fall", "fall of the grains")]
+    for ax, (measure, label) in zip(axes, measures):
+        for setting in dict.fromkeys(r["setting"] for r in rows if r["setting"] not in ("reference", "seed")):
+            mine = sorted((r for r in rows if r["setting"] == setting), key=lambda r: float(r["value"].split()[0]))
+            ax.plot([r["cpu_s"] for r in mine], [max(r[measure], 1e-5) for r in mine], "o-", label=setting)
+            for r in mine:
+                ax.annotate(r["value"].replace(" (default)", "*"), (r["cpu_s"], max(r[measure], 1e-5)),
+                            fontsize=6, xytext=(3, 3), textcoords="offset points")
+        ax.axhline(noise[measure], color="grey", ls="--", lw=1, label="another packing seed")
+        ax.set(xscale="log", yscale="log", xlabel="CPU time of the run, one thread (s)",
+               ylabel="RMS relative error", title=label)
+    axes[0].legend(fontsize=7)
+    fig.suptitle("Built-in scene against a tight reference (* = default)")
     save(fig, path)
 
 
@@ -87,7 +119,9 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--grt", default="build/release/bin/grt-kokkos", help="the grt-kokkos program")
     parser.add_argument("--out-dir", required=True, help="where runs, table and plot go")
-    parser.add_argument("--from-s", type=float, default=0.03, help="errors from this time on (s)")
+    parser.add_argument("--from-s", type=float, default=0.02, help="errors from this time on (s)")
+    parser.add_argument("--chaos-s", type=float, default=0.08,
+                        help="time after which runs follow different fingers (s; the built-in scene's)")
     parser.add_argument("--plot", default=None, help="PNG path (default: <out-dir>/convergence.png)")
     args = parser.parse_args()
     os.makedirs(args.out_dir, exist_ok=True)
@@ -102,26 +136,22 @@ def main():
         name = "reference" if settings == REFERENCE else run_name(settings)
         results[(setting, value)] = run(args.grt, packing, args.out_dir, name, settings)
 
-    t_ref, k_ref, h_ref = series(results[("reference", "tight")][0])
+    reference = Measures(results[("reference", "tight")][0])
     rows = []
     for (setting, value), (path, cpu_s) in results.items():
-        t, k, h = series(path)
         rows.append(dict(setting=setting, value=value, cpu_s=round(cpu_s, 1),
-                         error_k=relative_rms(t, k, t_ref, k_ref, args.from_s),
-                         error_height=relative_rms(t, h, t_ref, h_ref, args.from_s)))
-    # The default's own row stands in each sweep at the default value.
-    for setting, _, default in SWEEPS:
-        d = next(r for r in rows if r["setting"] == "default")
-        rows.append(dict(d, setting=setting, value=default + " (default)"))
+                         **errors(Measures(path, reference.grid), reference, args)))
+    # The default run stands in each sweep at the default value.
+    default_row = next(r for r in rows if r["setting"] == "default")
+    rows += [dict(default_row, setting=setting, value=default + " (default)") for setting, _, default in SWEEPS]
     rows = [r for r in rows if r["setting"] != "default"]
     rows.sort(key=lambda r: (r["setting"], r["cpu_s"]))
 
-    seed_path, seed_cpu_s = run(args.grt, grt_runs.saved_packing(args.grt, {"grains.seed": "2"}, os.path.join(args.out_dir, "packing-seed2.h5")), args.out_dir, "seed2", {"grains.seed": "2"})
-    t_default, k_default, h_default = series(results[("default", "default")][0])
-    t, k, h = series(seed_path)
-    noise = relative_rms(t, k, t_default, k_default, args.from_s)
-    rows.append(dict(setting="seed", value="defaults, seed 2 against seed 1", cpu_s=round(seed_cpu_s, 1),
-                     error_k=noise, error_height=relative_rms(t, h, t_default, h_default, args.from_s)))
+    seed_packing = grt_runs.saved_packing(args.grt, {"grains.seed": "2"}, os.path.join(args.out_dir, "packing-seed2.h5"))
+    seed_path, seed_cpu_s = run(args.grt, seed_packing, args.out_dir, "seed2", {"grains.seed": "2"})
+    noise = errors(Measures(seed_path, reference.grid), Measures(results[("default", "default")][0], reference.grid),
+                   args)
+    rows.append(dict(setting="seed", value="defaults, seed 2 against seed 1", cpu_s=round(seed_cpu_s, 1), **noise))
 
     table = os.path.join(args.out_dir, "convergence.csv")
     with open(table, "w", newline="") as f:
@@ -129,7 +159,8 @@ def main():
         writer.writeheader()
         writer.writerows(rows)
     for r in rows:
-        print(f"| {r['setting']} | {r['value']} | {r['cpu_s']} | {r['error_k']:.3g} | {r['error_height']:.3g} |")
+        print(f"| {r['setting']} | {r['value']} | {r['cpu_s']} | {r['error_k_early']:.2g} | {r['error_k_late']:.2g} "
+              f"| {r['error_fall']:.2g} |")
     plot(rows, noise, args.plot or os.path.join(args.out_dir, "convergence.png"))
 
 

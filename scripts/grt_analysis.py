@@ -174,3 +174,31 @@ def onset_time_s(time_s, interface_height_m, amplitude_m):
     rms = np.sqrt(np.mean((heights - heights.mean(axis=-1, keepdims=True)) ** 2, axis=-1))
     reached = np.nonzero(rms >= amplitude_m)[0]
     return float(time_s[reached[0]]) if reached.size else float("nan")
+
+
+def solid_fraction_of_grains(position_m, diameter_m, nx, ny, dx_m, dy_m, mean_diameter_m):
+    """rho at the nodes of an nx x ny grid from grain centres (N, 2) and diameters (N,): the
+    "monolayer" conversion of the solver (DESIGN.md §1), sphere volume spread by bilinear
+    weights over the four nodes of the grain's cell, over the node's control area (halved on
+    walls, quartered in corners) times the mean diameter. For comparing runs on one grid."""
+    x = np.clip(np.asarray(position_m[:, 0], dtype=float) / dx_m, 0.0, nx - 1.0)
+    y = np.clip(np.asarray(position_m[:, 1], dtype=float) / dy_m, 0.0, ny - 1.0)
+    column = np.minimum(x.astype(int), nx - 2)
+    row = np.minimum(y.astype(int), ny - 2)
+    fx, fy = x - column, y - row
+    volume = np.pi * np.asarray(diameter_m, dtype=float) ** 3 / 6.0
+    rho = np.zeros((ny, nx))
+    for b, wy in ((0, 1.0 - fy), (1, fy)):
+        for a, wx in ((0, 1.0 - fx), (1, fx)):
+            np.add.at(rho, (row + b, column + a), wx * wy * volume)
+    area = np.full((ny, nx), dx_m * dy_m)
+    area[[0, -1], :] *= 0.5
+    area[:, [0, -1]] *= 0.5
+    return rho / (area * mean_diameter_m)
+
+
+def mean_k_of_field(rho, dx_m):
+    """<k> and sigma_k of one rho field (ny, nx), as the solver computes them (docs/analysis.md)."""
+    k_per_m = wave_numbers_per_m(rho.shape[-1], dx_m)
+    mean_k, sigma_k, _ = spectrum_moments(k_per_m, mean_line_spectrum(rho), np.abs(rho).max())
+    return float(mean_k), float(sigma_k)

@@ -29,18 +29,18 @@ def gas_content_drift(f, run):
     (DESIGN.md §1): from /stats/gas_content_Pa_m2, the solver's own value after every step, or
     else from the frames, with A the node's control area (halved on walls, quartered in
     corners); a frame's rho is smoothed after the step's move, one step ahead of its P, so that
-    estimate carries an error of the order of one step's change. NaN without the gas."""
+    estimate carries an error of the order of one step's change, and says "(frames)"."""
     if "stats/gas_content_Pa_m2" in f:
         content = np.asarray(f["stats/gas_content_Pa_m2"][...], dtype=float)
-        return float(np.max(np.abs(content / content[0] - 1.0))) if np.isfinite(content[0]) else float("nan")
+        return f"{np.max(np.abs(content / content[0] - 1.0)):.1e}" if np.isfinite(content[0]) else "no gas"
     if "fields/pressure" not in f:
-        return float("nan")
+        return "no gas"
     area = np.full((run.ny, run.nx), run.dx_m * run.dy_m)
     area[[0, -1], :] *= 0.5
     area[:, [0, -1]] *= 0.5
     pressure, rho = f["fields/pressure"], f["fields/solid_fraction"]
     content = np.array([np.sum((1.0 - rho[t]) * pressure[t] * area) for t in range(pressure.shape[0])])
-    return float(np.max(np.abs(content / content[0] - 1.0)))
+    return f"{np.max(np.abs(content / content[0] - 1.0)):.1e} (frames)"
 
 
 def summary(path, times):
@@ -54,7 +54,7 @@ def summary(path, times):
         "t end (s)": f"{run.time_s[-1]:.3f}",
         "steps": str(steps),
         "onset (s)": f"{grt_analysis.onset_time_s(run.time_s, run.interface_height_m, run.dx_m):.3f}",
-        "gas content drift": f"{drift:.1e}",
+        "gas content drift": drift,
     }
     for t in times:
         k = value_at(run.time_s, run.mean_k_per_m, t)
