@@ -217,8 +217,9 @@ class Run {
   int fail(const SimulationError& error) {
     std::fprintf(stderr, "error: the simulation failed at %s\n", error.what());
     output_->close();
-    std::fprintf(stderr, "  output %s is valid and holds %zu frames up to the last one before the failure\n",
-                 output_path_.c_str(), output_->frame_count());
+    const std::size_t frames = output_->frame_count();
+    std::fprintf(stderr, "  output %s is valid and holds %zu frame%s up to the last one before the failure\n",
+                 output_path_.c_str(), frames, frames == 1 ? "" : "s");
     if (fs::exists(checkpoint_path_))
       std::fprintf(stderr, "  the last checkpoint %s is untouched\n", checkpoint_path_.c_str());
     return run_failed;
