@@ -95,6 +95,17 @@ void require_gas_fields_fit(const SimulationSnapshot& s, const NodeGrid& grid) {
                               " nodes (cell or gas.grid_spacing_d changed since the snapshot?)");
 }
 
+/// `placed` at rest at t = 0: no contacts yet and no gas fields, so the gas starts at P₀.
+SimulationSnapshot snapshot_at_rest(const Scene& scene, const PlacedGrains& placed) {
+  GrainRows rows = grain_rows(placed);
+  SimulationSnapshot s;
+  s.velocity_mps.assign(rows.position_m.size(), Real(0));
+  s.next_dt_s = TimeStepControl(scene.time, diameter_range(rows.diameter_m).first).first_dt_s();
+  s.position_m = std::move(rows.position_m);
+  s.diameter_m = std::move(rows.diameter_m);
+  return s;
+}
+
 }  // namespace
 
 SimulationError::SimulationError(long step, double time_s, std::string quantity, const std::string& detail)
@@ -113,21 +124,7 @@ SimulationPhysics SimulationPhysics::of(const Scene& scene) {
 
 template <class ExecSpace>
 Simulation<ExecSpace>::Simulation(const Scene& scene, const SimulationPhysics& physics, const PlacedGrains& placed)
-    : scene_(scene),
-      physics_(physics),
-      contacts_(contact_settings(scene, placed.diameter_m)),
-      dt_control_(scene.time, diameter_range(placed.diameter_m).first),
-      timer_(phase_names) {
-  const GrainRows rows = grain_rows(placed);
-  allocate_grains(rows.diameter_m.size());
-  from_host_rows(grains_.position_m, rows.position_m);
-  from_host_rows(grains_.diameter_m, rows.diameter_m);
-  set_mass_properties<ExecSpace>(grains_, scene.grains.density_kg_m3);
-  Kokkos::deep_copy(grains_.velocity_mps, Real(0));
-  if (physics.gas_enabled)
-    gas_ = std::make_unique<GasStage<ExecSpace>>(gas_settings(scene, diameter_range(placed.diameter_m).first));
-  next_dt_s_ = dt_control_.first_dt_s();
-}
+    : Simulation(scene, physics, snapshot_at_rest(scene, placed)) {}
 
 template <class ExecSpace>
 Simulation<ExecSpace>::Simulation(const Scene& scene, const SimulationPhysics& physics, const SimulationSnapshot& s)

@@ -85,7 +85,8 @@ class Simulation {
  public:
   using Mem = typename ExecSpace::memory_space;
 
-  /// Starts at t = 0 from `grains` at rest, the gas at P₀.
+  /// Starts at t = 0 from `grains` at rest, the gas at P₀ (the snapshot constructor from a
+  /// snapshot at rest).
   Simulation(const Scene& scene, const SimulationPhysics& physics, const PlacedGrains& grains);
   /// Continues from a snapshot of the same scene. With the gas on, a snapshot without gas fields
   /// (of a run with the gas off) continues with the gas at P₀; gas fields that do not fit the
