@@ -191,10 +191,16 @@ def solid_fraction_of_grains(position_m, diameter_m, nx, ny, dx_m, dy_m, mean_di
     for b, wy in ((0, 1.0 - fy), (1, fy)):
         for a, wx in ((0, 1.0 - fx), (1, fx)):
             np.add.at(rho, (row + b, column + a), wx * wy * volume)
+    return rho / (control_areas_m2(nx, ny, dx_m, dy_m) * mean_diameter_m)
+
+
+def control_areas_m2(nx, ny, dx_m, dy_m):
+    """The nodes' control-volume areas (ny, nx), as grt::NodeGrid::control_area_m2: dx dy,
+    halved on walls, quartered in corners."""
     area = np.full((ny, nx), dx_m * dy_m)
     area[[0, -1], :] *= 0.5
     area[:, [0, -1]] *= 0.5
-    return rho / (area * mean_diameter_m)
+    return area
 
 
 def mean_k_of_field(rho, dx_m):

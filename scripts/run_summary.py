@@ -35,9 +35,7 @@ def gas_content_drift(f, run):
         return f"{np.max(np.abs(content / content[0] - 1.0)):.1e}" if np.isfinite(content[0]) else "no gas"
     if "fields/pressure" not in f:
         return "no gas"
-    area = np.full((run.ny, run.nx), run.dx_m * run.dy_m)
-    area[[0, -1], :] *= 0.5
-    area[:, [0, -1]] *= 0.5
+    area = grt_analysis.control_areas_m2(run.nx, run.ny, run.dx_m, run.dy_m)
     pressure, rho = f["fields/pressure"], f["fields/solid_fraction"]
     content = np.array([np.sum((1.0 - rho[t]) * pressure[t] * area) for t in range(pressure.shape[0])])
     return f"{np.max(np.abs(content / content[0] - 1.0)):.1e} (frames)"

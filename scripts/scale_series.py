@@ -29,9 +29,12 @@ import run_summary
 SCENE_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scenes", "scale-series")
 
 
-def reduced_settings(scene_path, shrink, narrow):
+def load_scene(scene_path):
     with open(scene_path, "rb") as f:
-        scene = tomllib.load(f)
+        return tomllib.load(f)
+
+
+def reduced_settings(scene, shrink, narrow):
     return {
         "cell.width_m": f"{scene['cell']['width_m'] / (shrink * narrow):.6g}",
         "cell.height_m": f"{scene['cell']['height_m'] / shrink:.6g}",
@@ -52,14 +55,15 @@ def main():
     os.makedirs(args.out_dir, exist_ok=True)
 
     paths = []
-    for scene in sorted(glob.glob(os.path.join(SCENE_DIR, "glass-*um.toml"))):
-        if args.sizes and int(os.path.basename(scene)[6:9]) not in args.sizes:
+    for scene_path in sorted(glob.glob(os.path.join(SCENE_DIR, "glass-*um.toml"))):
+        scene = load_scene(scene_path)
+        if args.sizes and round(scene["grains"]["diameter_m"] * 1e6) not in args.sizes:
             continue
         settings = reduced_settings(scene, args.shrink, args.narrow)
         if args.end_s is not None:
             settings["time.end_s"] = str(args.end_s)
-        path = os.path.join(args.out_dir, os.path.basename(scene).replace(".toml", ".h5"))
-        grt_runs.timed_run([args.grt, "run", scene] + grt_runs.settings_arguments(settings), path)
+        path = os.path.join(args.out_dir, os.path.basename(scene_path).replace(".toml", ".h5"))
+        grt_runs.timed_run([args.grt, "run", scene_path] + grt_runs.settings_arguments(settings), path)
         paths.append(path)
 
     if args.sizes:
