@@ -22,10 +22,12 @@ message(STATUS "Kokkos ${Kokkos_VERSION} from ${Kokkos_DIR}, devices: ${Kokkos_D
 
 include(GrtCompileOptions)
 include(GrtBuildInfo)
+include(GrtLayers)
 
 add_subdirectory(kernels)
 add_subdirectory(solver)
 add_subdirectory(apps)
+grt_finish_layers()
 if(GRT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -2,7 +2,7 @@ find_package(benchmark REQUIRED)
 
 # The Kokkos-initialising main with the triad reference; every benchmark binary links it.
 add_library(grt_bench_main STATIC bench_main.cpp bandwidth.cpp)
-target_link_libraries(grt_bench_main PUBLIC grt::solver benchmark::benchmark)
+target_link_libraries(grt_bench_main PUBLIC grt_model grt_app_host benchmark::benchmark)
 target_include_directories(grt_bench_main PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 
 function(grt_add_benchmark name)

@@ -8,9 +8,9 @@
 #include <cstdio>
 #include <string>
 
+#include "apps/grt-kokkos/runtime.hpp"
 #include "bandwidth.hpp"
-#include "solver/build_info.hpp"
-#include "solver/runtime.hpp"
+#include "solver/model/device_info.hpp"
 
 int main(int argc, char* argv[]) {
   grt::ensure_openmp_thread_binding(argc, argv);

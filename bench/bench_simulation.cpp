@@ -7,8 +7,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "solver/initial_packing.hpp"
-#include "solver/simulation.hpp"
+#include "solver/model/initial_packing.hpp"
+#include "solver/model/simulation.hpp"
 
 namespace {
 

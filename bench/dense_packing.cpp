@@ -4,7 +4,7 @@
 #include <random>
 
 #include "kernels/kokkos_compat.hpp"
-#include "solver/grain_placement.hpp"
+#include "solver/model/grain_placement.hpp"
 
 namespace grt::bench {
 namespace {

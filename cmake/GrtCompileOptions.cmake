@@ -2,6 +2,8 @@
 # so that third-party code (Kokkos, GoogleTest) is never compiled with our -Werror.
 add_library(grt_options INTERFACE)
 add_library(grt::options ALIAS grt_options)
+# Every header is included by its path from the source root: "solver/io/output_file.hpp".
+target_include_directories(grt_options INTERFACE "${PROJECT_SOURCE_DIR}")
 
 if(NOT GRT_PRECISION MATCHES "^(double|float)$")
   message(FATAL_ERROR "GRT_PRECISION must be double or float, not '${GRT_PRECISION}'")

@@ -11,7 +11,7 @@
 
 #include "kernels/bucket_sort.hpp"
 #include "kernels/kokkos_compat.hpp"
-#include "kernels/precision.hpp"
+#include "kernels/types/precision.hpp"
 
 namespace grt {
 

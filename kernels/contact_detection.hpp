@@ -40,7 +40,7 @@
 #include "kernels/cell_binning.hpp"
 #include "kernels/grains.hpp"
 #include "kernels/kokkos_compat.hpp"
-#include "kernels/precision.hpp"
+#include "kernels/types/precision.hpp"
 
 namespace grt {
 

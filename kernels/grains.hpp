@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "kernels/precision.hpp"
+#include "kernels/types/precision.hpp"
 
 namespace grt {
 

@@ -12,7 +12,7 @@
 #include "kernels/kokkos_compat.hpp"
 #include "kernels/node_grid.hpp"
 #include "kernels/particle_to_grid.hpp"
-#include "kernels/precision.hpp"
+#include "kernels/types/precision.hpp"
 
 namespace grt {
 

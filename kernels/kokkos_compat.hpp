@@ -4,6 +4,8 @@
 
 #include <Kokkos_Core.hpp>
 
+#include "kernels/types/math_constants.hpp"
+
 namespace grt {
 
 #if KOKKOS_VERSION >= 30700
@@ -11,8 +13,6 @@ namespace math = ::Kokkos;
 #else
 namespace math = ::Kokkos::Experimental;
 #endif
-
-inline constexpr double pi = 3.14159265358979323846;
 
 template <class T>
 KOKKOS_INLINE_FUNCTION constexpr T min_of(T a, T b) {

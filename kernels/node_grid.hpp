@@ -9,7 +9,7 @@
 
 #include <Kokkos_Core.hpp>
 
-#include "kernels/precision.hpp"
+#include "kernels/types/precision.hpp"
 
 namespace grt {
 

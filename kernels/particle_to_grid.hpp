@@ -17,8 +17,8 @@
 #include "kernels/grains.hpp"
 #include "kernels/kokkos_compat.hpp"
 #include "kernels/node_grid.hpp"
-#include "kernels/precision.hpp"
-#include "kernels/solid_fraction_conversion.hpp"
+#include "kernels/types/precision.hpp"
+#include "kernels/types/solid_fraction_conversion.hpp"
 
 namespace grt {
 

@@ -1,5 +1,5 @@
-"""The paper's analysis in numpy, with the same definitions as solver/interface.cpp and
-solver/spectrum.cpp (docs/analysis.md), and the reading of a run's HDF5 file.
+"""The paper's analysis in numpy, with the same definitions as solver/analysis/interface.cpp and
+solver/analysis/spectrum.cpp (docs/analysis.md), and the reading of a run's HDF5 file.
 
 Used by figures.py and collapse.py: a file's /analysis group is read when it is the analysis of
 the file's frames at the threshold asked for (as `grt-kokkos analyze run.h5` writes it),

@@ -3,7 +3,7 @@ include(GoogleTest)
 
 # One test binary per area keeps rebuilds small; all share the Kokkos-initialising main.
 add_library(grt_test_main STATIC test_main.cpp)
-target_link_libraries(grt_test_main PUBLIC grt::solver GTest::gtest)
+target_link_libraries(grt_test_main PUBLIC grt_model grt_app_host grt_app_device GTest::gtest)
 target_include_directories(grt_test_main PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 
 # Two OpenMP threads bound to two cores, as on the CI machine.
@@ -28,10 +28,16 @@ target_compile_definitions(test_scene PRIVATE GRT_SOURCE_DIR="${PROJECT_SOURCE_D
 grt_add_test(test_smoothing test_smoothing.cpp)
 grt_add_test(test_contacts test_contact_detection.cpp test_contact_colouring.cpp test_contact_projection.cpp)
 grt_add_test(test_pressure test_stencil.cpp test_stencil_transfer.cpp test_pressure_system.cpp test_pressure_solver.cpp)
+# The reference solutions are direct sparse solves.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+target_link_libraries(test_pressure PRIVATE Eigen3::Eigen)
 
 # Output files are also checked by an independent reader (h5py); those checks skip without it.
 set(GRT_TEST_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python 3 with numpy and h5py for the output tests")
 grt_add_test(test_output test_output.cpp test_analyze.cpp)
+# The tests read and corrupt files through the HDF5 wrapper of solver/io.
+find_package(HDF5 REQUIRED COMPONENTS C)
+target_link_libraries(test_output PRIVATE HDF5::HDF5)
 target_compile_definitions(test_output PRIVATE GRT_TEST_PYTHON="${GRT_TEST_PYTHON}"
                                                GRT_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 grt_add_test(test_physics test_physics_checks.cpp)

@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "kernels/node_grid.hpp"
-#include "kernels/precision.hpp"
+#include "kernels/types/precision.hpp"
 #include "node_fields.hpp"
-#include "solver/pressure_system.hpp"
+#include "solver/pressure/pressure_system.hpp"
 
 namespace grt::test {
 

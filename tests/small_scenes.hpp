@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "solver/scene.hpp"
-#include "solver/simulation.hpp"
+#include "solver/model/simulation.hpp"
+#include "solver/scene/scene.hpp"
 
 namespace grt::test {
 

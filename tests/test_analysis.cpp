@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "kernels/kokkos_compat.hpp"
-#include "solver/frame_analysis.hpp"
+#include "solver/analysis/frame_analysis.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// `grt-kokkos analyze` (solver/analyze.hpp) on small output files with synthetic frames of
+// `grt-kokkos analyze` (apps/grt-kokkos/analyze_command.hpp) on small output files with synthetic frames of
 // known interface wavelength: /analysis gets the documented shapes and the values of
 // FrameAnalyzer on the same frames, the CSV files hold the same numbers to the bit, a second
 // analysis replaces the group (also one the run wrote at its own cadence), and a missing file,
@@ -18,11 +18,11 @@
 #include <string>
 #include <vector>
 
+#include "apps/grt-kokkos/analyze_command.hpp"
 #include "kernels/kokkos_compat.hpp"
-#include "solver/analyze.hpp"
-#include "solver/hdf5_io.hpp"
-#include "solver/output_file.hpp"
-#include "solver/scene.hpp"
+#include "solver/io/hdf5_io.hpp"
+#include "solver/io/output_file.hpp"
+#include "solver/scene/scene.hpp"
 #include "temporary_directory.hpp"
 
 namespace {

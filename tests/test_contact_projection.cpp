@@ -15,7 +15,7 @@
 #include "backends.hpp"
 #include "contact_fixtures.hpp"
 #include "kernels/contact_projection.hpp"
-#include "solver/grain_placement.hpp"
+#include "solver/model/grain_placement.hpp"
 
 namespace {
 

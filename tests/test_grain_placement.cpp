@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "solver/grain_placement.hpp"
+#include "solver/model/grain_placement.hpp"
 
 namespace {
 

@@ -21,11 +21,11 @@
 #include <random>
 #include <sstream>
 
-#include "solver/build_info.hpp"
-#include "solver/checkpoint.hpp"
-#include "solver/hdf5_io.hpp"
-#include "solver/output_file.hpp"
-#include "solver/xdmf.hpp"
+#include "solver/io/checkpoint.hpp"
+#include "solver/io/hdf5_io.hpp"
+#include "solver/io/output_file.hpp"
+#include "solver/io/xdmf.hpp"
+#include "solver/model/device_info.hpp"
 #include "temporary_directory.hpp"
 
 namespace {

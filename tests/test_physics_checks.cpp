@@ -18,9 +18,9 @@
 
 #include "backends.hpp"
 #include "small_scenes.hpp"
-#include "solver/initial_packing.hpp"
-#include "solver/pressure_system.hpp"
-#include "solver/simulation.hpp"
+#include "solver/model/initial_packing.hpp"
+#include "solver/model/simulation.hpp"
+#include "solver/pressure/pressure_system.hpp"
 
 namespace {
 

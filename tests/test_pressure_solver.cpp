@@ -13,7 +13,7 @@
 
 #include "backends.hpp"
 #include "pressure_fields.hpp"
-#include "solver/pressure_solver.hpp"
+#include "solver/pressure/pressure_solver.hpp"
 
 namespace {
 

@@ -13,7 +13,7 @@
 
 #include "backends.hpp"
 #include "pressure_fields.hpp"
-#include "solver/pressure_step.hpp"
+#include "solver/pressure/pressure_step.hpp"
 
 namespace {
 

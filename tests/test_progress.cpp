@@ -6,9 +6,9 @@
 #include <csignal>
 #include <cstdio>
 
-#include "solver/interrupt.hpp"
-#include "solver/phase_timer.hpp"
-#include "solver/progress.hpp"
+#include "apps/grt-kokkos/interrupt.hpp"
+#include "apps/grt-kokkos/progress.hpp"
+#include "solver/model/phase_timer.hpp"
 
 TEST(Progress, DurationsAreHumanReadable) {
   EXPECT_EQ(grt::Progress::format_duration(4.25), "4.2s");

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "solver/scene.hpp"
+#include "solver/scene/scene.hpp"
 
 namespace {
 

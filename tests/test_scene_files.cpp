@@ -10,7 +10,7 @@
 #include <string>
 
 #include "kernels/node_grid.hpp"
-#include "solver/scene.hpp"
+#include "solver/scene/scene.hpp"
 
 namespace {
 

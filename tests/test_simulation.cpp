@@ -12,9 +12,9 @@
 
 #include "backends.hpp"
 #include "small_scenes.hpp"
-#include "solver/initial_packing.hpp"
-#include "solver/simulation.hpp"
-#include "solver/simulation_checkpoint.hpp"
+#include "solver/model/initial_packing.hpp"
+#include "solver/model/simulation.hpp"
+#include "solver/model/simulation_checkpoint.hpp"
 
 namespace {
 

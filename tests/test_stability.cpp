@@ -15,8 +15,8 @@
 
 #include "backends.hpp"
 #include "small_scenes.hpp"
-#include "solver/initial_packing.hpp"
-#include "solver/simulation.hpp"
+#include "solver/model/initial_packing.hpp"
+#include "solver/model/simulation.hpp"
 
 namespace {
 

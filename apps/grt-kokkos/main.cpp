@@ -1,15 +1,14 @@
 // grt-kokkos: the command-line program. Kokkos' own options (--kokkos-...) pass through to
 // Kokkos; everything else is parsed here.
 
-#include <Kokkos_Core.hpp>
-
 #include <CLI/CLI.hpp>
 #include <iostream>
 
-#include "solver/analyze.hpp"
-#include "solver/build_info.hpp"
-#include "solver/run.hpp"
-#include "solver/runtime.hpp"
+#include "apps/grt-kokkos/analyze_command.hpp"
+#include "apps/grt-kokkos/device_session.hpp"
+#include "apps/grt-kokkos/run_command.hpp"
+#include "apps/grt-kokkos/runtime.hpp"
+#include "solver/io/build_info.hpp"
 
 namespace {
 
@@ -49,8 +48,8 @@ CLI::Option* add_analyze_options(CLI::App& analyze, grt::AnalyzeOptions& o, doub
 int main(int argc, char* argv[]) {
   grt::ensure_openmp_thread_binding(argc, argv);
   auto args = grt::split_kokkos_arguments(argc, argv);
-  grt::Argv kokkos_argv(args.kokkos), program_argv(args.program);
-  Kokkos::ScopeGuard kokkos(kokkos_argv.argc(), kokkos_argv.argv());
+  grt::Argv program_argv(args.program);
+  grt::DeviceSession device(args.kokkos);
 
   CLI::App app{"grt-kokkos: granular Rayleigh-Taylor instability simulator on Kokkos"};
   app.set_version_flag("--version", version_line());
@@ -71,7 +70,7 @@ int main(int argc, char* argv[]) {
 
   CLI11_PARSE(app, program_argv.argc(), program_argv.argv());
 
-  if (*info) std::cout << grt::build::format_info(grt::build::collect_info());
+  if (*info) std::cout << grt::info_report();
   if (*run) return grt::run_command(run_options);
   if (*analyze) {
     if (threshold_option->count() > 0) analyze_options.interface_threshold = threshold;

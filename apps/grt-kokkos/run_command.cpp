@@ -1,0 +1,296 @@
+#include "apps/grt-kokkos/run_command.hpp"
+
+#include <Kokkos_Core.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <utility>
+
+#include "apps/grt-kokkos/interrupt.hpp"
+#include "apps/grt-kokkos/progress.hpp"
+#include "solver/analysis/analysis_field.hpp"
+#include "solver/analysis/frame_analysis.hpp"
+#include "solver/io/checkpoint.hpp"
+#include "solver/io/file_io.hpp"
+#include "solver/io/output_file.hpp"
+#include "solver/model/device_info.hpp"
+#include "solver/model/frame_sampler.hpp"
+#include "solver/model/initial_packing.hpp"
+#include "solver/model/simulation.hpp"
+#include "solver/model/simulation_checkpoint.hpp"
+
+namespace grt {
+namespace {
+
+using Space = Kokkos::DefaultExecutionSpace;
+namespace fs = std::filesystem;
+
+/// Times at multiples of `interval_s`: due() once the run reaches the next multiple after the
+/// last one taken. Restarted runs keep the same instants, as they depend on time only.
+class Cadence {
+ public:
+  Cadence(double interval_s, double start_s) : interval_s_(interval_s) { advance_past(start_s); }
+  bool enabled() const { return interval_s_ > 0.0; }
+  bool due(double time_s) const { return enabled() && time_s >= next_s_ * (1.0 - 1e-12); }
+  void advance_past(double time_s) {
+    if (enabled()) next_s_ = interval_s_ * (std::floor(time_s / interval_s_ * (1.0 + 1e-12)) + 1.0);
+  }
+
+ private:
+  double interval_s_;
+  double next_s_ = 0.0;
+};
+
+std::string stem_of(const std::string& path) {
+  return fs::path(path).stem().string();
+}
+
+std::string default_output_path(const RunOptions& o) {
+  if (!o.restart_path.empty())
+    return (fs::path(o.restart_path).parent_path() / (stem_of(o.restart_path) + "-restart.h5")).string();
+  return o.scene_path.empty() ? "default.h5" : stem_of(o.scene_path) + ".h5";
+}
+
+std::string checkpoint_path_for(const std::string& output_path) {
+  return fs::path(output_path).replace_extension(".ckpt").string();
+}
+
+void refuse_to_overwrite(const std::string& path, bool force) {
+  if (!force && fs::exists(path)) throw FileError(path + ": exists; use --force to overwrite it (nothing was changed)");
+}
+
+/// A packing file is a checkpoint at t = 0 of grains at rest. It must fit the scene it is used in.
+PlacedGrains load_packing(const std::string& path, const Scene& scene) {
+  const CheckpointState c = read_checkpoint(path);
+  const Scene packed = parse_scene(c.scene_toml, path);
+  if (packed.cell.width_m != scene.cell.width_m || packed.cell.height_m != scene.cell.height_m ||
+      long(c.grain_count()) != resolved_grain_count(scene) || packed.grains.diameter_m != scene.grains.diameter_m ||
+      packed.grains.polydispersity != scene.grains.polydispersity)
+    throw FileError(path +
+                    ": the packing was made for another cell or other grains (cell, count, diameter and "
+                    "polydispersity must match the scene)");
+  return placed_grains(c.position_m, c.diameter_m);
+}
+
+PlacedGrains settle_packing(const Scene& scene) {
+  std::fprintf(stderr, "packing: settling %lld grains against the top wall (gas off, gravity reversed)\n",
+               static_cast<long long>(resolved_grain_count(scene)));
+  Progress progress(stderr, 0.0, scene.packing.max_time_s);
+  const PackingResult packing = make_packing<Space>(scene, [&](const StepReport& r, double energy_mgd) {
+    char extra[64];
+    std::snprintf(extra, sizeof extra, "E = %.2e m g d per grain", energy_mgd);
+    progress.update({r.step, r.time_s, r.dt_s, resolved_grain_count(scene), r.contacts.iterations, 0, extra});
+  });
+  progress.finish();
+  std::fprintf(stderr, "packing: %s after %.4f s simulated (%ld steps, %.1f s wall), E = %.2e m g d per grain\n",
+               packing.settled ? "settled" : "NOT settled (packing.max_time_s reached), using it as it is",
+               packing.settle_time_s, packing.steps, progress.wall_seconds(), packing.final_energy_mgd);
+  return packing.grains;
+}
+
+void save_packing(const std::string& path, const Scene& scene, const PlacedGrains& g, bool force) {
+  refuse_to_overwrite(path, force);
+  GrainRows rows = grain_rows(g);
+  SimulationSnapshot at_rest;  // t = 0, no contacts, no gas fields
+  at_rest.velocity_mps.assign(rows.position_m.size(), Real(0));
+  at_rest.position_m = std::move(rows.position_m);
+  at_rest.diameter_m = std::move(rows.diameter_m);
+  write_checkpoint(path, checkpoint_of(at_rest, NodeGrid{}, scene));
+  std::fprintf(stderr, "packing: saved to %s\n", path.c_str());
+}
+
+OutputGrid output_grid(const NodeGrid& g) {
+  return {g.nx, g.ny, g.dx_m, g.dy_m, 0.0, 0.0};
+}
+
+/// Everything of one run after its scene and start state are known.
+class Run {
+ public:
+  Run(const Scene& scene, std::unique_ptr<Simulation<Space>> simulation, const std::string& output_path, bool force)
+      : scene_(scene),
+        sim_(std::move(simulation)),
+        sampler_(scene),
+        output_path_(output_path),
+        checkpoint_path_(checkpoint_path_for(output_path)),
+        frames_(scene.output.frame_interval_s, sim_->time_s()),
+        checkpoints_(scene.output.checkpoint_interval_s, sim_->time_s()),
+        analysis_cadence_(scene.analysis.enabled ? scene.analysis.interval_s : 0.0, sim_->time_s()) {
+    refuse_to_overwrite(checkpoint_path_, force);
+    const auto diameters = sim_->snapshot().diameter_m;
+    OutputSetup setup;
+    setup.run = RunMetadata::for_build(build::collect_info(), scene.grains.seed, to_toml(scene));
+    setup.grid = output_grid(sampler_.grid());
+    setup.grain_diameter_m = diameters;
+    for (const auto& p : sim_->timer().phases()) setup.phase_names.push_back(p.name);
+    setup.force = force;
+    output_ = std::make_unique<OutputFile>(output_path, setup);
+    if (scene.analysis.enabled) {
+      analyzer_.emplace(sampler_.grid().nx, sampler_.grid().dx_m, scene.analysis.interface_threshold);
+      output_->start_analysis(analyzer_->k_per_m(), analyzer_->interface_threshold());
+    }
+  }
+
+  int execute() {
+    install_interrupt_handlers();
+    write_frame();
+    if (analyzer_) analyze();
+    Progress progress(stderr, sim_->time_s(), scene_.time.end_s);
+    try {
+      while (sim_->time_s() < scene_.time.end_s * (1.0 - 1e-12) && !interrupt_requested()) {
+        const StepReport r = sim_->advance();
+        record(r);
+        progress.update({r.step, r.time_s, r.dt_s, long(sim_->grain_count()), r.contacts.iterations,
+                         r.pressure.iterations, mean_k_text_});
+      }
+    } catch (const SimulationError& error) {
+      progress.finish();
+      return fail(error);
+    }
+    progress.finish();
+    finish_outputs();
+    summarise(progress.wall_seconds());
+    if (interrupt_requested()) {
+      std::fprintf(stderr, "interrupted at t = %.6f s: checkpoint %s written; continue with --restart %s\n",
+                   sim_->time_s(), checkpoint_path_.c_str(), checkpoint_path_.c_str());
+      return 128 + interrupt_signal();
+    }
+    return run_ok;
+  }
+
+ private:
+  void record(const StepReport& r) {
+    StepStats stats;
+    stats.step = r.step;
+    stats.time_s = r.time_s;
+    stats.dt_s = r.dt_s;
+    stats.contact_iterations = r.contacts.iterations;
+    stats.contact_residual = r.contacts.relative_impulse_change;
+    stats.pressure_iterations = r.pressure.iterations;
+    stats.pressure_residual = r.pressure.relative_residual;
+    stats.max_overlap_m = r.max_overlap_m;
+    if (const auto* gas = sim_->gas()) stats.gas_content_Pa_m2 = gas->gas_content();
+    output_->append_step_stats(stats);
+    if (frames_.due(r.time_s)) write_frame();
+    if (analysis_cadence_.due(r.time_s)) analyze();
+    if (checkpoints_.due(r.time_s)) write_checkpoint_now();
+  }
+
+  void write_frame() {
+    io_.time("output", [&] {
+      const HostFrame f = sampler_.sample(*sim_);
+      output_->append_frame({sim_->time_s(), sim_->step(), f.solid_fraction, f.pressure_Pa, f.grain_velocity_mps,
+                             f.position_m, f.velocity_mps});
+    });
+    frames_.advance_past(sim_->time_s());
+    last_frame_step_ = sim_->step();
+  }
+
+  void analyze() {
+    io_.time("analysis", [&] {
+      const NodeGrid& g = sampler_.grid();
+      const auto rho = sampler_.solid_fraction(*sim_);
+      const FrameAnalysis a =
+          analyzer_->analyze({g.nx, g.ny, g.dx_m, g.dy_m, std::vector<double>(rho.begin(), rho.end())});
+      output_->append_analysis(analysis_record(sim_->time_s(), sim_->step(), a));
+      char text[64];
+      std::snprintf(text, sizeof text, "<k> = %.3f 1/mm", a.solid_fraction_moments.mean_k_per_m * 1e-3);
+      mean_k_text_ = text;
+    });
+    analysis_cadence_.advance_past(sim_->time_s());
+  }
+
+  void write_checkpoint_now() {
+    io_.time("checkpoint",
+             [&] { write_checkpoint(checkpoint_path_, checkpoint_of(sim_->snapshot(), sampler_.grid(), scene_)); });
+    checkpoints_.advance_past(sim_->time_s());
+  }
+
+  void finish_outputs() {
+    if (last_frame_step_ != sim_->step()) write_frame();  // the end state, unless the cadence just wrote it
+    write_checkpoint_now();
+    output_->close();
+  }
+
+  int fail(const SimulationError& error) {
+    std::fprintf(stderr, "error: the simulation failed at %s\n", error.what());
+    output_->close();
+    const std::size_t frames = output_->frame_count();
+    std::fprintf(stderr, "  output %s is valid and holds %zu frame%s up to the last one before the failure\n",
+                 output_path_.c_str(), frames, frames == 1 ? "" : "s");
+    if (fs::exists(checkpoint_path_))
+      std::fprintf(stderr, "  the last checkpoint %s is untouched\n", checkpoint_path_.c_str());
+    return run_failed;
+  }
+
+  void summarise(double wall_s) const {
+    const double steps = double(sim_->step() - first_step_);
+    std::fprintf(stderr, "done: t = %.6f s, %ld steps, %.2f s wall, %.3g grain-steps/s\n", sim_->time_s(), sim_->step(),
+                 wall_s, steps * double(sim_->grain_count()) / wall_s);
+    std::fprintf(stderr, "time per phase:\n%s%s", sim_->timer().report().c_str(), io_.report().c_str());
+    std::fprintf(stderr, "output: %s (+ %s), checkpoint: %s\n", output_path_.c_str(), output_->xdmf_path().c_str(),
+                 checkpoint_path_.c_str());
+  }
+
+  Scene scene_;
+  std::unique_ptr<Simulation<Space>> sim_;
+  FrameSampler<Space> sampler_;
+  std::string output_path_, checkpoint_path_;
+  Cadence frames_, checkpoints_, analysis_cadence_;
+  std::unique_ptr<OutputFile> output_;
+  std::optional<FrameAnalyzer> analyzer_;
+  PhaseTimer io_{{"output", "analysis", "checkpoint"}};
+  std::string mean_k_text_;
+  long first_step_ = sim_->step();
+  long last_frame_step_ = -1;  ///< step of the last frame written; none yet
+};
+
+Scene resolve_scene(const RunOptions& o, std::optional<CheckpointState>& restart) {
+  if (!o.restart_path.empty()) {
+    restart = read_checkpoint(o.restart_path);
+    return parse_scene(restart->scene_toml, o.restart_path + " (scene)", o.overrides);
+  }
+  return o.scene_path.empty() ? default_scene(o.overrides) : parse_scene_file(o.scene_path, o.overrides);
+}
+
+}  // namespace
+
+int run_command(const RunOptions& options) {
+  try {
+    std::optional<CheckpointState> restart;
+    const Scene scene = resolve_scene(options, restart);
+    const std::string output_path = options.output_path.empty() ? default_output_path(options) : options.output_path;
+    refuse_to_overwrite(output_path, options.force);
+    std::printf("# grt-kokkos %s: resolved scene\n%s\n", build::version, to_toml(scene).c_str());
+    std::fflush(stdout);
+
+    const SimulationPhysics physics = SimulationPhysics::of(scene);
+    std::unique_ptr<Simulation<Space>> simulation;
+    if (restart) {
+      std::fprintf(stderr, "restart: from %s at step %lld, t = %.6f s\n", options.restart_path.c_str(),
+                   static_cast<long long>(restart->step), restart->time_s);
+      simulation = std::make_unique<Simulation<Space>>(scene, physics, snapshot_of(*restart));
+    } else {
+      const PlacedGrains packing =
+          options.packing_path.empty() ? settle_packing(scene) : load_packing(options.packing_path, scene);
+      if (!options.save_packing_path.empty()) save_packing(options.save_packing_path, scene, packing, options.force);
+      simulation = std::make_unique<Simulation<Space>>(scene, physics, packing);
+    }
+    Run run(scene, std::move(simulation), output_path, options.force);
+    return run.execute();
+  } catch (const SceneError& error) {
+    std::fprintf(stderr, "error: %s\n", error.what());
+  } catch (const FileError& error) {
+    std::fprintf(stderr, "error: %s\n", error.what());
+  } catch (const std::invalid_argument& error) {
+    std::fprintf(stderr, "error: %s\n", error.what());
+  } catch (const SimulationError& error) {
+    std::fprintf(stderr, "error: settling the packing failed at %s\n", error.what());
+    return run_failed;
+  }
+  return run_bad_input;
+}
+
+}  // namespace grt

@@ -1,0 +1,90 @@
+#include "solver/model/contact_stage.hpp"
+
+#include <utility>
+
+#include "kernels/execution_spaces.hpp"
+#include "kernels/reductions.hpp"
+
+namespace grt {
+
+template <class ExecSpace>
+ContactStage<ExecSpace>::ContactStage(const ContactStageSettings& settings)
+    : settings_(settings),
+      cells_(CellGrid::for_box(settings.width_m, settings.height_m,
+                               settings.max_diameter_m + settings.alert_distance_m)) {}
+
+template <class ExecSpace>
+void ContactStage<ExecSpace>::detect(const Grains<Mem>& grains) {
+  std::swap(current_, previous_);
+  std::swap(impulse_, previous_impulse_);
+  bin_grains<ExecSpace>(grains.position_m, cells_, bins_);
+  const DetectionSettings detection{settings_.width_m, settings_.height_m, settings_.alert_distance_m};
+  detect_contacts<ExecSpace>(grains, bins_, detection, current_);
+  warm_start_impulses<ExecSpace>(previous_, previous_impulse_, current_, impulse_);
+}
+
+template <class ExecSpace>
+ProjectionReport ContactStage<ExecSpace>::project(const Grains<Mem>& grains,
+                                                  const typename Grains<Mem>::Vector& free_velocity_mps, double dt_s) {
+  ProjectionSettings projection = settings_.projection;
+  projection.dt_s = dt_s;
+  return project_contacts<ExecSpace>(current_, grains.inv_mass_per_kg, free_velocity_mps, impulse_, grains.velocity_mps,
+                                     projection, workspace_);
+}
+
+template <class ExecSpace>
+double ContactStage<ExecSpace>::max_overlap_m() const {
+  const auto gap = current_.gap_m;
+  double largest = 0.0;
+  Kokkos::parallel_reduce(
+      "grt::max_overlap", Kokkos::RangePolicy<ExecSpace>(0, current_.count),
+      KOKKOS_LAMBDA(const int c, double& m) {
+        if (-double(gap(c)) > m) m = -double(gap(c));
+      },
+      Kokkos::Max<double>(largest));
+  return current_.count > 0 && largest > 0.0 ? largest : 0.0;
+}
+
+template <class ExecSpace>
+double ContactStage<ExecSpace>::wall_impulse_Ns(Wall wall) const {
+  const auto second = current_.second;
+  const auto impulse = impulse_;
+  const int code = wall_code(int(wall));
+  return deterministic_sum<ExecSpace>(
+      "grt::wall_impulse", current_.count,
+      KOKKOS_LAMBDA(const std::size_t c) { return second(c) == code ? impulse(c) : 0.0; });
+}
+
+template <class ExecSpace>
+ContactMemory ContactStage<ExecSpace>::memory() const {
+  ContactMemory m;
+  const int n = current_.count;
+  if (n == 0) return m;
+  auto keys = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), current_.key);
+  auto impulses = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), impulse_);
+  m.key.assign(keys.data(), keys.data() + n);
+  m.impulse_Ns.assign(impulses.data(), impulses.data() + n);
+  return m;
+}
+
+template <class ExecSpace>
+void ContactStage<ExecSpace>::restore(const ContactMemory& memory) {
+  const int n = int(memory.key.size());
+  // The restored list has no per-grain offsets, so the next warm start searches all of it
+  // (it is sorted by key, as detection stores it): the same impulses as an uninterrupted run.
+  current_ = Contacts<Mem>();
+  current_.count = n;
+  current_.key = typename Contacts<Mem>::KeyView("restored_contact_key", n);
+  impulse_ = ImpulseView<Mem>("restored_impulse", n);
+  auto keys = Kokkos::create_mirror_view(current_.key);
+  auto impulses = Kokkos::create_mirror_view(impulse_);
+  for (int c = 0; c < n; ++c) keys(c) = memory.key[c], impulses(c) = memory.impulse_Ns[c];
+  Kokkos::deep_copy(current_.key, keys);
+  Kokkos::deep_copy(impulse_, impulses);
+}
+
+#define GRT_INSTANTIATE(Space) template class ContactStage<Space>;
+GRT_FOR_EACH_EXECUTION_SPACE(GRT_INSTANTIATE)
+#undef GRT_INSTANTIATE
+
+}  // namespace grt

@@ -1,0 +1,35 @@
+#pragma once
+// The initial packing (issue: "turning the cell over"): grains placed loosely on a lattice in
+// the upper part of the cell, then settled against the TOP wall under reversed gravity with
+// contact dynamics and the gas off: first they fall until they have landed, then they are
+// quenched — stopped, and left under gravity for a few steps — until what gravity sets moving in
+// those steps is below packing.settled_kinetic_energy_mgd · m̄ g d̄ per grain, i.e. the packing
+// holds its weight at rest. The run then flips gravity back and turns the gas
+// on, with the grains at rest and P = P₀: the numerical analogue of turning the cell over.
+
+#include <functional>
+#include <string>
+
+#include "solver/model/grain_placement.hpp"
+#include "solver/model/simulation.hpp"
+#include "solver/scene/scene.hpp"
+
+namespace grt {
+
+struct PackingResult {
+  PlacedGrains grains;  ///< positions after settling (velocities are zero)
+  double settle_time_s = 0.0;
+  long steps = 0;
+  double final_energy_mgd = 0.0;  ///< mean kinetic energy per grain in units of m̄ g d̄
+  bool settled = false;           ///< below the threshold before packing.max_time_s
+};
+
+/// Called every few steps while settling (for progress): the last step's report and the mean
+/// kinetic energy per grain in m̄ g d̄.
+using PackingProgress = std::function<void(const StepReport& last_step, double energy_mgd)>;
+
+/// Places and settles the grains of `scene` (seeded by grains.seed: reproducible).
+template <class ExecSpace>
+PackingResult make_packing(const Scene& scene, const PackingProgress& progress = {});
+
+}  // namespace grt

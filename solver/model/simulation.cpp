@@ -1,0 +1,264 @@
+#include "solver/model/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "kernels/execution_spaces.hpp"
+#include "kernels/time_integration.hpp"
+#include "solver/model/host_copy.hpp"
+
+namespace grt {
+namespace {
+
+// In step order; all are listed from the start, so a phase a scene skips reports 0 s.
+const std::vector<std::string> phase_names = {"bins+contacts",  "smoothing",   "pressure", "gas force",
+                                              "contact sweeps", "integration", "checks"};
+
+std::string describe_failure(long step, double time_s, const std::string& quantity, const std::string& detail) {
+  std::ostringstream out;
+  out << "step " << step << ", t = " << time_s << " s: " << quantity << ": " << detail;
+  return out.str();
+}
+
+template <class T>
+std::pair<double, double> diameter_range(const std::vector<T>& diameters) {
+  if (diameters.empty()) return {0.0, 0.0};
+  const auto [lo, hi] = std::minmax_element(diameters.begin(), diameters.end());
+  return {double(*lo), double(*hi)};
+}
+
+ProjectionScheme projection_scheme(ContactScheme scheme) {
+  return scheme == ContactScheme::jacobi ? ProjectionScheme::jacobi : ProjectionScheme::coloured_gauss_seidel;
+}
+
+template <class T>
+ContactStageSettings contact_settings(const Scene& scene, const std::vector<T>& diameters) {
+  ContactStageSettings s;
+  s.width_m = scene.cell.width_m;
+  s.height_m = scene.cell.height_m;
+  s.max_diameter_m = diameter_range(diameters).second;
+  s.alert_distance_m = scene.contacts.alert_distance_d * scene.grains.diameter_m;
+  s.projection.scheme = projection_scheme(scene.contacts.scheme);
+  s.projection.overlap_recovery = scene.contacts.overlap_recovery;
+  s.projection.relative_tolerance = scene.contacts.tolerance;
+  s.projection.max_iterations = int(scene.contacts.max_iterations);
+  // The scene's one relaxation factor belongs to the scheme it selects.
+  s.projection.jacobi_relaxation = scene.contacts.relaxation;
+  s.projection.gauss_seidel_relaxation = scene.contacts.relaxation;
+  return s;
+}
+
+SolverKind solver_kind(PressureMethod method) {
+  switch (method) {
+    case PressureMethod::jacobi:
+      return SolverKind::jacobi;
+    case PressureMethod::gauss_seidel:
+      return SolverKind::gauss_seidel;
+    case PressureMethod::mgcg:
+      return SolverKind::multigrid_cg;
+    case PressureMethod::multigrid:
+      break;
+  }
+  return SolverKind::multigrid;
+}
+
+GasStageSettings gas_settings(const Scene& scene, double min_diameter_m) {
+  GasStageSettings s;
+  s.grid = scene_node_grid(scene);
+  s.gas.viscosity_Pa_s = scene.gas.viscosity_Pa_s;
+  s.gas.ambient_pressure_Pa = scene.gas.initial_pressure_Pa;
+  s.gas.grain_diameter_m = scene.grains.diameter_m;
+  s.gas.carman_kozeny_constant = scene.gas.kozeny_constant;
+  s.gas.permeability_cutoff_solid_fraction = scene.gas.solid_fraction_cutoff;
+  s.solver = SolverSettings::defaults_for(solver_kind(scene.pressure.method));
+  s.solver.relative_tolerance = scene.pressure.tolerance;
+  s.solver.max_iterations = int(scene.pressure.max_iterations);
+  s.conversion = scene.gas.solid_fraction_conversion;
+  s.mean_diameter_m = scene.grains.diameter_m;
+  s.solid_density_kgpm3 = scene.grains.density_kg_m3;
+  // Half the least solid fraction a grain gives its own position (particle_to_grid.hpp), so
+  // the floor never binds for a grain on its own nodes.
+  const double own_share = sphere_volume_m3(min_diameter_m) / (4.0 * s.grid.dx_m * s.grid.dy_m * s.mean_diameter_m);
+  s.solid_fraction_floor = 0.5 * own_share;
+  return s;
+}
+
+/// Gas fields restored onto another grid would be read out of bounds or misplaced.
+void require_gas_fields_fit(const SimulationSnapshot& s, const NodeGrid& grid) {
+  const auto nodes = std::size_t(grid.node_count());
+  if (s.overpressure_Pa.size() == nodes && s.solid_fraction.size() == nodes) return;
+  throw std::invalid_argument("snapshot: gas fields of " + std::to_string(s.overpressure_Pa.size()) + " and " +
+                              std::to_string(s.solid_fraction.size()) + " values do not fit the scene's grid of " +
+                              std::to_string(grid.nx) + " x " + std::to_string(grid.ny) +
+                              " nodes (cell or gas.grid_spacing_d changed since the snapshot?)");
+}
+
+/// `placed` at rest at t = 0: no contacts yet and no gas fields, so the gas starts at P₀.
+SimulationSnapshot snapshot_at_rest(const Scene& scene, const PlacedGrains& placed) {
+  GrainRows rows = grain_rows(placed);
+  SimulationSnapshot s;
+  s.velocity_mps.assign(rows.position_m.size(), Real(0));
+  s.next_dt_s = TimeStepControl(scene.time, diameter_range(rows.diameter_m).first).first_dt_s();
+  s.position_m = std::move(rows.position_m);
+  s.diameter_m = std::move(rows.diameter_m);
+  return s;
+}
+
+}  // namespace
+
+SimulationError::SimulationError(long step, double time_s, std::string quantity, const std::string& detail)
+    : std::runtime_error(describe_failure(step, time_s, quantity, detail)),
+      step_(step),
+      time_s_(time_s),
+      quantity_(std::move(quantity)) {}
+
+NodeGrid scene_node_grid(const Scene& scene) {
+  return NodeGrid::for_cell(scene.cell.width_m, scene.cell.height_m, grid_spacing_m(scene));
+}
+
+SimulationPhysics SimulationPhysics::of(const Scene& scene) {
+  return {scene.gas.enabled, scene.gravity.x_m_s2, scene.gravity.y_m_s2};
+}
+
+template <class ExecSpace>
+Simulation<ExecSpace>::Simulation(const Scene& scene, const SimulationPhysics& physics, const PlacedGrains& placed)
+    : Simulation(scene, physics, snapshot_at_rest(scene, placed)) {}
+
+template <class ExecSpace>
+Simulation<ExecSpace>::Simulation(const Scene& scene, const SimulationPhysics& physics, const SimulationSnapshot& s)
+    : scene_(scene),
+      physics_(physics),
+      contacts_(contact_settings(scene, s.diameter_m)),
+      dt_control_(scene.time, diameter_range(s.diameter_m).first),
+      timer_(phase_names),
+      step_(s.step),
+      time_s_(s.time_s),
+      last_dt_s_(s.last_dt_s),
+      next_dt_s_(s.next_dt_s) {
+  allocate_grains(s.diameter_m.size());
+  from_host_rows(grains_.position_m, s.position_m);
+  from_host_rows(grains_.velocity_mps, s.velocity_mps);
+  from_host_rows(grains_.diameter_m, s.diameter_m);
+  set_mass_properties<ExecSpace>(grains_, scene.grains.density_kg_m3);
+  contacts_.restore(s.contacts);
+  if (physics.gas_enabled) {
+    gas_ = std::make_unique<GasStage<ExecSpace>>(gas_settings(scene, diameter_range(s.diameter_m).first));
+    // A snapshot of a run with the gas off has no gas fields: the gas starts at P₀, as from rest.
+    if (!s.overpressure_Pa.empty() || !s.solid_fraction.empty()) restore_gas(s);
+  }
+}
+
+template <class ExecSpace>
+void Simulation<ExecSpace>::restore_gas(const SimulationSnapshot& s) {
+  const NodeGrid& grid = gas_->grid();
+  require_gas_fields_fit(s, grid);
+  NodeFieldDouble<Mem> overpressure("restored_overpressure", grid.ny, grid.nx);
+  NodeField<Mem> solid_fraction("restored_solid_fraction", grid.ny, grid.nx);
+  from_host_rows(overpressure, s.overpressure_Pa);
+  from_host_rows(solid_fraction, s.solid_fraction);
+  gas_->restore(overpressure, solid_fraction);
+}
+
+template <class ExecSpace>
+Simulation<ExecSpace>::~Simulation() = default;
+
+template <class ExecSpace>
+void Simulation<ExecSpace>::allocate_grains(std::size_t n) {
+  grains_ = Grains<Mem>(n);
+  free_velocity_ = typename Grains<Mem>::Vector("free_velocity", n);
+  if (physics_.gas_enabled) gas_acceleration_ = typename Grains<Mem>::Vector("gas_acceleration", n);
+}
+
+template <class ExecSpace>
+StepReport Simulation<ExecSpace>::advance() {
+  StepReport report;
+  report.step = step_ + 1;
+  report.dt_s = next_dt_s_;
+  const double dt = next_dt_s_;
+  timer_.time("bins+contacts", [&] { contacts_.detect(grains_); });
+  if (gas_) {
+    report.gas_ran = true;
+    timer_.time("smoothing", [&] { gas_->smooth(grains_); });
+    if (last_dt_s_ > 0.0) {
+      timer_.time("pressure", [&] { report.pressure = gas_->advance_pressure(last_dt_s_); });
+      if (!report.pressure.converged())
+        throw SimulationError(report.step, time_s_, "pressure solve", report.pressure.message);
+    } else {
+      report.pressure.status = SolveStatus::converged;  // nothing has moved yet: P stays P₀
+    }
+    timer_.time("gas force", [&] { gas_->gas_acceleration(grains_, gas_acceleration_); });
+  }
+  timer_.time("integration", [&] {
+    free_velocity<ExecSpace>(grains_.velocity_mps, gas_acceleration_, physics_.gravity_x_mps2, physics_.gravity_y_mps2,
+                             dt, free_velocity_);
+  });
+  timer_.time("contact sweeps", [&] { report.contacts = contacts_.project(grains_, free_velocity_, dt); });
+  timer_.time("integration", [&] { advance_positions<ExecSpace>(grains_.position_m, grains_.velocity_mps, dt); });
+  timer_.time("checks", [&] {
+    report.health = check_grains<ExecSpace>(grains_, scene_.cell.width_m, scene_.cell.height_m);
+    report.max_overlap_m = contacts_.max_overlap_m();
+  });
+  report.contact_count = contacts_.contact_count();
+  step_ = report.step;
+  time_s_ += dt;
+  report.time_s = time_s_;
+  last_dt_s_ = dt;
+  check(report);
+  next_dt_s_ = dt_control_.next_dt_s(dt, report.health.max_speed_mps, report.contacts.converged);
+  report.next_dt_s = next_dt_s_;
+  return report;
+}
+
+template <class ExecSpace>
+void Simulation<ExecSpace>::check(const StepReport& r) const {
+  if (r.health.non_finite > 0)
+    throw SimulationError(r.step, r.time_s, "grain state",
+                          std::to_string(r.health.non_finite) + " grains with NaN or Inf position or velocity");
+  if (r.health.outside > 0)
+    throw SimulationError(r.step, r.time_s, "grains outside the cell",
+                          std::to_string(r.health.outside) + " grain centres left [0,W]x[0,H]");
+  const double bound_m = scene_.contacts.max_overlap_d * scene_.grains.diameter_m;
+  if (r.max_overlap_m > bound_m)
+    throw SimulationError(r.step, r.time_s, "overlap",
+                          "largest overlap " + std::to_string(r.max_overlap_m / scene_.grains.diameter_m) +
+                              " d exceeds contacts.max_overlap_d = " + std::to_string(scene_.contacts.max_overlap_d) +
+                              " (reduce the time step or tighten the contact tolerance)");
+  if (gas_ && r.gas_ran && count_non_finite<ExecSpace>(gas_->overpressure_Pa()) > 0)
+    throw SimulationError(r.step, r.time_s, "pressure", "non-finite values in the pressure field");
+}
+
+template <class ExecSpace>
+double Simulation<ExecSpace>::kinetic_energy_J() const {
+  return grt::kinetic_energy_J<ExecSpace>(grains_);
+}
+
+template <class ExecSpace>
+void Simulation<ExecSpace>::stop_grains() {
+  Kokkos::deep_copy(grains_.velocity_mps, Real(0));
+}
+
+template <class ExecSpace>
+SimulationSnapshot Simulation<ExecSpace>::snapshot() const {
+  SimulationSnapshot s;
+  s.step = step_;
+  s.time_s = time_s_;
+  s.last_dt_s = last_dt_s_;
+  s.next_dt_s = next_dt_s_;
+  s.position_m = to_host_rows<Real>(grains_.position_m);
+  s.velocity_mps = to_host_rows<Real>(grains_.velocity_mps);
+  s.diameter_m = to_host_rows<Real>(grains_.diameter_m);
+  s.contacts = contacts_.memory();
+  if (gas_) {
+    s.overpressure_Pa = to_host_rows<double>(gas_->overpressure_Pa());
+    s.solid_fraction = to_host_rows<Real>(gas_->fields().solid_fraction);
+  }
+  return s;
+}
+
+#define GRT_INSTANTIATE(Space) template class Simulation<Space>;
+GRT_FOR_EACH_EXECUTION_SPACE(GRT_INSTANTIATE)
+#undef GRT_INSTANTIATE
+
+}  // namespace grt

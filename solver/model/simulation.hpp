@@ -1,0 +1,133 @@
+#pragma once
+// The coupled simulation: one object holds the state of a run on the device and advances it
+// one time step at a time. Per step (DESIGN.md §4):
+//
+//   bins → contacts → smoothing (ρ, u) → pressure → gas force → free velocity → contact sweeps
+//   → positions → checks
+//
+// With the gas off, smoothing, pressure and gas force do not run at all. A step that breaks
+// (non-finite values, grains out of the cell, overlaps beyond the scene's bound, a pressure
+// solve that did not converge) throws SimulationError naming the step, the time and the
+// quantity.
+
+#include <Kokkos_Core.hpp>
+
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "kernels/grains.hpp"
+#include "kernels/state_checks.hpp"
+#include "solver/model/contact_stage.hpp"
+#include "solver/model/gas_stage.hpp"
+#include "solver/model/grain_placement.hpp"
+#include "solver/model/phase_timer.hpp"
+#include "solver/model/time_step_control.hpp"
+#include "solver/scene/scene.hpp"
+
+namespace grt {
+
+class SimulationError : public std::runtime_error {
+ public:
+  SimulationError(long step, double time_s, std::string quantity, const std::string& detail);
+  long step() const { return step_; }
+  double time_s() const { return time_s_; }
+  const std::string& quantity() const { return quantity_; }
+
+ private:
+  long step_;
+  double time_s_;
+  std::string quantity_;
+};
+
+/// What one step did. `time_s` is the time reached, `dt_s` the step taken.
+struct StepReport {
+  long step = 0;
+  double time_s = 0.0;
+  double dt_s = 0.0;
+  double next_dt_s = 0.0;
+  int contact_count = 0;
+  ProjectionReport contacts;
+  bool gas_ran = false;
+  SolveReport pressure;
+  double max_overlap_m = 0.0;
+  GrainHealth health;
+};
+
+/// Everything a run needs to continue bit for bit (host copies; a checkpoint stores this).
+struct SimulationSnapshot {
+  long step = 0;
+  double time_s = 0.0;
+  double last_dt_s = 0.0;  ///< the step that made the grains' last move (0 before any)
+  double next_dt_s = 0.0;
+  std::vector<Real> position_m, velocity_mps;  ///< N×2, row-major
+  std::vector<Real> diameter_m;
+  ContactMemory contacts;
+  std::vector<double> overpressure_Pa;  ///< ny×nx; empty with the gas off
+  std::vector<Real> solid_fraction;     ///< the last step's ρ, ny×nx; empty with the gas off
+};
+
+/// The node grid of a scene's gas (also used for output when the gas is off).
+NodeGrid scene_node_grid(const Scene& scene);
+
+/// The physical settings a simulation runs with, derived from a scene. Packing uses the same
+/// scene with the gas off and gravity reversed.
+struct SimulationPhysics {
+  bool gas_enabled = true;
+  double gravity_x_mps2 = 0.0, gravity_y_mps2 = -9.81;
+  static SimulationPhysics of(const Scene& scene);
+};
+
+template <class ExecSpace>
+class Simulation {
+ public:
+  using Mem = typename ExecSpace::memory_space;
+
+  /// Starts at t = 0 from `grains` at rest, the gas at P₀ (the snapshot constructor from a
+  /// snapshot at rest).
+  Simulation(const Scene& scene, const SimulationPhysics& physics, const PlacedGrains& grains);
+  /// Continues from a snapshot of the same scene. With the gas on, a snapshot without gas fields
+  /// (of a run with the gas off) continues with the gas at P₀; gas fields that do not fit the
+  /// scene's node grid throw std::invalid_argument.
+  Simulation(const Scene& scene, const SimulationPhysics& physics, const SimulationSnapshot& snapshot);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  StepReport advance();
+
+  long step() const { return step_; }
+  double time_s() const { return time_s_; }
+  double next_dt_s() const { return next_dt_s_; }
+  std::size_t grain_count() const { return grains_.size(); }
+  const Grains<Mem>& grains() const { return grains_; }
+  /// The gas stage, or nullptr with the gas off.
+  const GasStage<ExecSpace>* gas() const { return gas_.get(); }
+  const ContactStage<ExecSpace>& contacts() const { return contacts_; }
+  const PhaseTimer& timer() const { return timer_; }
+  double kinetic_energy_J() const;
+
+  SimulationSnapshot snapshot() const;
+  /// Sets all grain velocities to zero (the packing at rest before the cell is turned).
+  void stop_grains();
+
+ private:
+  void check(const StepReport& report) const;
+  void allocate_grains(std::size_t n);
+  void restore_gas(const SimulationSnapshot& snapshot);
+
+  Scene scene_;
+  SimulationPhysics physics_;
+  Grains<Mem> grains_;
+  typename Grains<Mem>::Vector free_velocity_, gas_acceleration_;
+  ContactStage<ExecSpace> contacts_;
+  std::unique_ptr<GasStage<ExecSpace>> gas_;
+  TimeStepControl dt_control_;
+  PhaseTimer timer_;
+  long step_ = 0;
+  double time_s_ = 0.0, last_dt_s_ = 0.0, next_dt_s_ = 0.0;
+};
+
+}  // namespace grt

@@ -1,0 +1,21 @@
+# The scene: what a run simulates, its validation, and its TOML form. Host-only.
+
+# The built-in scene is scenes/default.toml, compiled in: one source for the file and the program.
+set(GRT_DEFAULT_SCENE_TOML "${PROJECT_SOURCE_DIR}/scenes/default.toml")
+set(GRT_DEFAULT_SCENE_CPP "${CMAKE_BINARY_DIR}/generated/default_scene_toml.cpp")
+add_custom_command(
+  OUTPUT "${GRT_DEFAULT_SCENE_CPP}"
+  COMMAND "${CMAKE_COMMAND}"
+    -DINPUT=${GRT_DEFAULT_SCENE_TOML}
+    -DOUTPUT=${GRT_DEFAULT_SCENE_CPP}
+    -DSYMBOL=grt::embedded::default_scene_toml
+    -P "${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake"
+  DEPENDS "${GRT_DEFAULT_SCENE_TOML}" "${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake"
+  COMMENT "Embedding scenes/default.toml"
+  VERBATIM)
+
+grt_add_layer(grt_scene FOLDER solver/scene HOST_ONLY
+  SOURCES scene.cpp scene_parse.cpp "${GRT_DEFAULT_SCENE_CPP}"
+  USES grt_kernel_types
+  PRIVATE_LIBS tomlplusplus::tomlplusplus)
+add_library(grt::scene ALIAS grt_scene)
