@@ -2,15 +2,20 @@
 //
 // Detection, colouring and warm start run on a random dense packing (area fraction ~0.8, alert
 // distance 0.1 d) at 1e4, 1e5 and 1e6 grains. The sweeps solve one time step (Δt = 2e-5 s) of
-// a packing at rest against the top wall under gravity towards it, for both schemes to a
-// relative impulse change of 1e-4, 1e-6 and 1e-8 (at most 20000 sweeps): from zero impulses
-// (BM_ContactSweeps), and the step after, warm-started (BM_ContactSweepsWarmStarted). The first
-// step closes the gaps (up to ~3e-9 m) of the lattice; the second starts with every contact
-// closed, a hyperstatic packing whose impulses are not unique, which is much harder for a
-// criterion on the impulse change.
+// a packing at rest against the top wall under gravity towards it, for every scheme to a natural
+// residual (times Δt) of 1e-3 ... 1e-6 mean diameters (at most 20000 sweeps): from zero impulses
+// (BM_ContactSweeps), the step after, warm-started (BM_ContactSweepsWarmStarted), and the same
+// packing falling, its grains jostled by random velocities of ±0.05 m/s so that contacts open
+// and close everywhere (BM_ContactSweepsFalling). The first step closes the gaps (up to ~3e-9 m)
+// of the lattice; the second starts with every contact closed, a hyperstatic packing whose
+// impulses are not unique. Besides the time, each solve reports its error against a tightly
+// converged one (Gauss–Seidel to 1e-10 d̄), the largest grain velocity difference times Δt in
+// mean diameters (`error_d`; not at 1e6 grains): time against accuracy, to pick a solver by.
 // Bytes are what each kernel must read and write, counted once per entry.
 
 #include <Kokkos_Core.hpp>
+
+#include <Kokkos_Random.hpp>
 
 #include <cmath>
 
@@ -114,20 +119,22 @@ double sweep_bytes(grt::ProjectionScheme scheme, const grt::Contacts<Mem>& conta
 
 /// Variants of the sweeps: 0 = Jacobi at the default ω = 0.5, 1 = Jacobi at ω = 0.7 (the
 /// fastest that converges on the first step: 0.8 diverges), 2 = coloured Gauss–Seidel, 3 = the
-/// same over-relaxed (projected SOR) at ω = 1.6.
+/// same over-relaxed (projected SOR) at ω = 1.6, 4 = at ω = 1.3. Variant 5 is the reference:
+/// Gauss–Seidel to 1e-10 d̄.
 grt::ProjectionSettings sweep_settings(int variant, int tolerance_exponent) {
   grt::ProjectionSettings s;
   s.scheme = variant >= 2 ? grt::ProjectionScheme::coloured_gauss_seidel : grt::ProjectionScheme::jacobi;
   if (variant == 1) s.jacobi_relaxation = 0.7;
   if (variant == 3) s.gauss_seidel_relaxation = 1.6;
+  if (variant == 4) s.gauss_seidel_relaxation = 1.3;
   s.dt_s = dt_s;
-  s.relative_tolerance = std::pow(10.0, -double(tolerance_exponent));
+  s.residual_tolerance_m = std::pow(10.0, -double(tolerance_exponent)) * grt::bench::bench_diameter_m;
   s.max_iterations = sweep_cap;
   return s;
 }
 
 const char* variant_name(int variant) {
-  const char* names[] = {"jacobi_w0.5", "jacobi_w0.7", "gauss_seidel", "gauss_seidel_w1.6"};
+  const char* names[] = {"jacobi_w0.5", "jacobi_w0.7", "gauss_seidel", "gauss_seidel_w1.6", "gauss_seidel_w1.3"};
   return names[variant];
 }
 
@@ -189,6 +196,35 @@ SweepProblem warm_started_second_step(long grains) {
   return second;
 }
 
+/// One step of the resting packing with every grain given a random velocity of up to
+/// ±jostle_mps in each direction (fixed seed) on top of gravity's.
+SweepProblem falling_step(long grains) {
+  constexpr double jostle_mps = 0.05;
+  SweepProblem p = resting_step(grains);
+  Kokkos::Random_XorShift64_Pool<Space> pool(7);
+  auto v = p.free_velocity;
+  Kokkos::parallel_for(
+      "bench::jostle", Kokkos::RangePolicy<Space>(0, v.extent(0)), KOKKOS_LAMBDA(const int i) {
+        auto generator = pool.get_state();
+        v(i, 0) += Real(generator.drand(-jostle_mps, jostle_mps));
+        v(i, 1) += Real(generator.drand(-jostle_mps, jostle_mps));
+        pool.free_state(generator);
+      });
+  return p;
+}
+
+/// The largest |v − v_reference| over the grains, times Δt, in mean diameters.
+double velocity_error_d(const grt::Grains<Mem>::Vector& velocity, const grt::Grains<Mem>::Vector& reference) {
+  double largest = 0.0;
+  Kokkos::parallel_reduce(
+      "bench::velocity_error", Kokkos::RangePolicy<Space>(0, velocity.extent(0)),
+      KOKKOS_LAMBDA(const int i, double& m) {
+        for (int d = 0; d < 2; ++d) m = grt::max_of(m, grt::abs_of(double(velocity(i, d)) - double(reference(i, d))));
+      },
+      Kokkos::Max<double>(largest));
+  return largest * dt_s / grt::bench::bench_diameter_m;
+}
+
 /// Times solves of `p` from its start impulses; bytes are the sweeps' (colouring, gathers and
 /// the final measures are in the time, not in the bytes).
 void run_sweeps(benchmark::State& state, SweepProblem& p) {
@@ -199,11 +235,19 @@ void run_sweeps(benchmark::State& state, SweepProblem& p) {
   const auto& contacts = p.detected.contacts;
   const double grains = double(p.detected.packing.grains.size());
   const double bytes = report.iterations * sweep_bytes(settings.scheme, contacts, grains, contacts.incident_count);
+  grt::Grains<Mem>::Vector solution("solution", p.velocity.extent(0));
+  Kokkos::deep_copy(solution, p.velocity);
+  if (grains < 1e6) {
+    grt::ProjectionWorkspace<Mem> reference_workspace;
+    solve(p, sweep_settings(5, 10), reference_workspace);
+    state.counters["error_d"] = velocity_error_d(solution, p.velocity);
+  }
   grt::bench::run_kernel(state, bytes, [&] { solve(p, settings, workspace); });
   state.SetLabel(variant_name(variant));
   contact_counters(state, contacts, grains);
   state.counters["sweeps"] = report.iterations;
   state.counters["converged"] = report.converged;
+  state.counters["residual_d"] = report.residual_m / grt::bench::bench_diameter_m;
   state.counters["relative_change"] = report.relative_impulse_change;
   state.counters["gap_violation_m"] = report.max_gap_violation_m;
   if (settings.scheme == grt::ProjectionScheme::coloured_gauss_seidel)
@@ -220,20 +264,25 @@ void BM_ContactSweepsWarmStarted(benchmark::State& state) {
   run_sweeps(state, p);
 }
 
-/// {variant, tolerance exponent, grains}: every tolerance at 1e4 and 1e5 grains, 1e-4 at 1e6
-/// (a solve to 1e-8 there takes a minute on two cores).
+void BM_ContactSweepsFalling(benchmark::State& state) {
+  auto p = falling_step(state.range(2));
+  run_sweeps(state, p);
+}
+
+/// {variant, tolerance exponent, grains}: every tolerance at 1e4 and 1e5 grains, 1e-3 and 1e-4
+/// at 1e6 (tighter solves take minutes there on two cores).
 void cold_arguments(benchmark::internal::Benchmark* b) {
   for (long grains : {10000L, 100000L, 1000000L})
-    for (int exponent : {4, 6, 8})
-      for (int variant : {0, 1, 2, 3})
-        if (grains < 1000000L || exponent == 4) b->Args({variant, exponent, grains});
+    for (int exponent : {3, 4, 5, 6})
+      for (int variant : {0, 1, 2, 3, 4})
+        if (grains < 1000000L || exponent <= 4) b->Args({variant, exponent, grains});
 }
 
 /// The second step is a fully closed packing, where the sweeps need thousands of iterations:
 /// 1e4 grains only.
 void warm_arguments(benchmark::internal::Benchmark* b) {
-  for (int exponent : {4, 6, 8})
-    for (int variant : {0, 1, 2, 3}) b->Args({variant, exponent, 10000L});
+  for (int exponent : {3, 4, 5, 6})
+    for (int variant : {0, 1, 2, 3, 4}) b->Args({variant, exponent, 10000L});
 }
 
 }  // namespace
@@ -242,6 +291,11 @@ BENCHMARK(BM_DetectContacts)->Arg(10000)->Arg(100000)->Arg(1000000)->UseManualTi
 BENCHMARK(BM_ColourContacts)->Arg(10000)->Arg(100000)->Arg(1000000)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_WarmStartImpulses)->Arg(10000)->Arg(100000)->Arg(1000000)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ContactSweeps)->Apply(cold_arguments)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ContactSweepsFalling)
+    ->Apply(cold_arguments)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ContactSweepsWarmStarted)
     ->Apply(warm_arguments)
     ->Iterations(1)

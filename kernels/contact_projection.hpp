@@ -30,13 +30,18 @@
 // At the end, both recompute the velocities from the impulses by the same gather, so the output
 // velocities are a fixed function of the impulses.
 //
-// Convergence: after each sweep, the relative impulse change max_c |Δλ_c| / max_c max(λ_c^old,
-// λ_c^new) (0 when all impulses stay zero). The solve stops once it is at most the tolerance,
-// after max_iterations sweeps, or when the change is no longer finite (diverged); it reports the
-// sweeps used, the last change, and the largest remaining violation max_c max(0, −(g_c⁺ +
-// Δt·u_c)) in metres, with the final velocities. On a packing where every contact is closed
-// (hyperstatic: more contacts than degrees of freedom) the impulses are not unique, and the
-// impulse change falls far more slowly than the violation (bench/bench_contacts.cpp): read both.
+// Convergence: after each sweep, the natural residual of the complementarity problem in gap
+// units, Δt · max_c |min(λ_c w_c / ω, r_c)| (CONTACT_SOLVERS.md): zero exactly at a solution,
+// and the distance by which a contact's gap is still wrong, whether it overlaps (r_c < 0) or is
+// pushed while opening (λ_c > 0 with r_c > 0). A projected update changes λ_c by exactly
+// −min(λ_c, ω r_c / w_c), so the residual is the largest |Δλ_c| w_c Δt / ω of the sweep, taken
+// with each contact's residual at its own update. The solve stops once it is at most
+// residual_tolerance_m, after max_iterations sweeps, or when it is no longer finite (diverged).
+// It reports the sweeps used, the last residual, the relative impulse change max_c |Δλ_c| /
+// max_c max(λ_c^old, λ_c^new) of the last sweep (a diagnostic: on hyperstatic packings, more
+// contacts than degrees of freedom, the impulses are not unique and their change stalls long
+// after the motion is right; bench/bench_contacts.cpp), and the largest remaining violation
+// max_c max(0, −(g_c⁺ + Δt·u_c)) in metres, with the final velocities.
 //
 // Warm start: warm_start_impulses copies the previous step's impulse of every contact whose key
 // is in the previous step's contact list, 0 for new ones (binary search over the sorted keys,
@@ -63,7 +68,7 @@ struct ProjectionSettings {
   ProjectionScheme scheme = ProjectionScheme::coloured_gauss_seidel;
   double dt_s = 0.0;
   double overlap_recovery = 0.2;         ///< fraction of an existing overlap removed per step, in (0, 1]
-  double relative_tolerance = 1e-6;      ///< on the relative impulse change of a sweep
+  double residual_tolerance_m = 1e-12;   ///< on the natural residual of a sweep, in gap units (m)
   int max_iterations = 1000;             ///< sweeps at most
   double jacobi_relaxation = 0.5;        ///< ω of projected Jacobi
   double gauss_seidel_relaxation = 1.0;  ///< ω of coloured Gauss–Seidel (projected SOR if ≠ 1)
@@ -71,9 +76,10 @@ struct ProjectionSettings {
 
 struct ProjectionReport {
   int iterations = 0;                    ///< sweeps done
-  double relative_impulse_change = 0.0;  ///< of the last sweep
+  double residual_m = 0.0;               ///< natural residual of the last sweep, in gap units
+  double relative_impulse_change = 0.0;  ///< of the last sweep (a diagnostic)
   double max_gap_violation_m = 0.0;      ///< largest max(0, −(g⁺ + Δt·u)) after the solve
-  bool converged = false;                ///< the change reached the tolerance
+  bool converged = false;                ///< the residual reached the tolerance
 };
 
 /// Impulses, one per contact (N·s); double whatever the grain precision, as sweeps to 1e-8 need.
@@ -165,16 +171,28 @@ void apply_impulses(const Contacts<typename ExecSpace::memory_space>& contacts,
 
 namespace detail {
 
-/// The two maxima of a sweep, from which the relative impulse change follows.
+/// The maxima of a sweep, from which its residual and relative impulse change follow.
 struct SweepChange {
-  double largest_change = 0.0;
-  double largest_impulse = 0.0;
+  double largest_change = 0.0;          ///< max |Δλ_c| (N·s)
+  double largest_impulse = 0.0;         ///< max max(λ_c^old, λ_c^new) (N·s)
+  double largest_correction_mps = 0.0;  ///< max |Δλ_c| w_c / ω: the natural residual in m/s
   void include(const SweepChange& other) {
     largest_change = max_of(largest_change, other.largest_change);
     largest_impulse = max_of(largest_impulse, other.largest_impulse);
+    largest_correction_mps = max_of(largest_correction_mps, other.largest_correction_mps);
   }
   double relative() const { return largest_impulse > 0.0 ? largest_change / largest_impulse : 0.0; }
 };
+
+/// Folds contact c's update from `old` to `updated` into the maxima of a sweep.
+template <class Record>
+KOKKOS_INLINE_FUNCTION void track_change(const Record& contacts, int c, double old, double updated, double inv_omega,
+                                         double& largest_change, double& largest_impulse, double& largest_correction) {
+  const double change = abs_of(updated - old);
+  largest_change = max_of(largest_change, change);
+  largest_impulse = max_of(largest_impulse, max_of(updated, old));
+  largest_correction = max_of(largest_correction, change * double(contacts.inv_mass_sum_per_kg(c)) * inv_omega);
+}
 
 /// The projected update of contact c from the current velocities, relaxed by ω; `contacts` is
 /// a Contacts or a ColourOrderedContacts.
@@ -191,18 +209,18 @@ SweepChange jacobi_sweep(const Contacts<Mem>& contacts, const typename Grains<Me
                          const typename Grains<Mem>::Vector& free_velocity, const ImpulseView<Mem>& impulse,
                          const typename Grains<Mem>::Vector& velocity, const ProjectionSettings& settings) {
   const double inv_dt = 1.0 / settings.dt_s, recovery = settings.overlap_recovery;
-  const double omega = settings.jacobi_relaxation;
+  const double omega = settings.jacobi_relaxation, inv_omega = 1.0 / omega;
   SweepChange change;
   Kokkos::parallel_reduce(
       std::string("grt::project_contacts::jacobi"), Kokkos::RangePolicy<ExecSpace>(0, contacts.count),
-      KOKKOS_LAMBDA(const int c, double& largest_change, double& largest_impulse) {
+      KOKKOS_LAMBDA(const int c, double& largest_change, double& largest_impulse, double& largest_correction) {
         const double old = impulse(c);
         const double updated = projected_impulse(contacts, velocity, old, c, inv_dt, recovery, omega);
         impulse(c) = updated;
-        largest_change = max_of(largest_change, abs_of(updated - old));
-        largest_impulse = max_of(largest_impulse, max_of(updated, old));
+        track_change(contacts, c, old, updated, inv_omega, largest_change, largest_impulse, largest_correction);
       },
-      Kokkos::Max<double>(change.largest_change), Kokkos::Max<double>(change.largest_impulse));
+      Kokkos::Max<double>(change.largest_change), Kokkos::Max<double>(change.largest_impulse),
+      Kokkos::Max<double>(change.largest_correction_mps));
   apply_impulses<ExecSpace>(contacts, inv_mass, free_velocity, impulse, velocity);
   return change;
 }
@@ -246,12 +264,12 @@ SweepChange gauss_seidel_colour(const ColourOrderedContacts<Mem>& contacts, int 
                                 const typename Grains<Mem>::Scalar& inv_mass,
                                 const typename Grains<Mem>::Vector& velocity, const ProjectionSettings& settings) {
   const double inv_dt = 1.0 / settings.dt_s, recovery = settings.overlap_recovery;
-  const double omega = settings.gauss_seidel_relaxation;
+  const double omega = settings.gauss_seidel_relaxation, inv_omega = 1.0 / omega;
   auto impulse = contacts.impulse;
   SweepChange change;
   Kokkos::parallel_reduce(
       std::string("grt::project_contacts::gauss_seidel"), Kokkos::RangePolicy<ExecSpace>(begin, end),
-      KOKKOS_LAMBDA(const int p, double& largest_change, double& largest_impulse) {
+      KOKKOS_LAMBDA(const int p, double& largest_change, double& largest_impulse, double& largest_correction) {
         const double old = impulse(p);
         const double updated = projected_impulse(contacts, velocity, old, p, inv_dt, recovery, omega);
         impulse(p) = updated;
@@ -264,10 +282,10 @@ SweepChange gauss_seidel_colour(const ColourOrderedContacts<Mem>& contacts, int 
           velocity(j, 0) -= Real(double(inv_mass(j)) * dx);
           velocity(j, 1) -= Real(double(inv_mass(j)) * dy);
         }
-        largest_change = max_of(largest_change, abs_of(updated - old));
-        largest_impulse = max_of(largest_impulse, max_of(updated, old));
+        track_change(contacts, p, old, updated, inv_omega, largest_change, largest_impulse, largest_correction);
       },
-      Kokkos::Max<double>(change.largest_change), Kokkos::Max<double>(change.largest_impulse));
+      Kokkos::Max<double>(change.largest_change), Kokkos::Max<double>(change.largest_impulse),
+      Kokkos::Max<double>(change.largest_correction_mps));
   return change;
 }
 
@@ -326,9 +344,10 @@ ProjectionReport project_contacts(const Contacts<typename ExecSpace::memory_spac
                      : detail::jacobi_sweep<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns,
                                                        velocity_mps, settings);
     ++report.iterations;
+    report.residual_m = change.largest_correction_mps * settings.dt_s;
     report.relative_impulse_change = change.relative();
-    report.converged = report.relative_impulse_change <= settings.relative_tolerance;
-    if (!std::isfinite(report.relative_impulse_change)) break;  // diverged (Jacobi with too large ω)
+    report.converged = report.residual_m <= settings.residual_tolerance_m;
+    if (!std::isfinite(report.residual_m)) break;  // diverged (Jacobi with too large ω)
   }
   if (gauss_seidel) {
     detail::colour_order<ExecSpace>(contacts, workspace.colouring, workspace.ordered, impulse_Ns, false);

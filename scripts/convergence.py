@@ -33,20 +33,28 @@ from grt_plots import plt, save
 REFERENCE = {
     "time.max_displacement_d": "0.05",
     "time.dt_max_s": "5e-5",
-    "contacts.tolerance": "1e-4",
-    "contacts.max_iterations": "400",
+    "contacts.tolerance_d": "1e-6",
+    "contacts.max_iterations": "1000",
     "pressure.tolerance": "1e-12",
 }
 
-# (setting, the values tried); the default of each is among them, "default" marks it.
+# (setting, the values tried); the default of each is among them, "default" marks it. A
+# setting of several keys joins them with "+" and their values with ",": the alert distance
+# must cover two grains each moving max_displacement_d towards each other.
 SWEEPS = [
-    ("time.max_displacement_d", ["0.4", "0.2", "0.1", "0.05"], "0.1"),
+    ("time.max_displacement_d+contacts.alert_distance_d", ["0.4,0.8", "0.2,0.4", "0.1,0.2", "0.05,0.1"], "0.1,0.2"),
     ("time.dt_max_s", ["4e-4", "2e-4", "1e-4", "5e-5"], "1e-4"),
-    ("contacts.tolerance", ["1e-2", "1e-3", "1e-4"], "1e-3"),
-    ("contacts.max_iterations", ["10", "20", "50", "200"], "50"),
+    ("contacts.tolerance_d", ["1e-2", "1e-3", "3e-4", "1e-4", "1e-5"], "1e-4"),
+    ("contacts.relaxation", ["1.0", "1.3", "1.6"], "1.0"),
+    ("contacts.max_iterations", ["20", "50", "200"], "50"),
     ("pressure.tolerance", ["1e-3", "1e-5", "1e-8", "1e-11"], "1e-8"),
     ("gas.grid_spacing_d", ["4", "3", "2.5", "2", "1.5"], "2.5"),
 ]
+
+
+def settings_of(setting, value):
+    """The keys and values of one point of a sweep."""
+    return dict(zip(setting.split("+"), value.split(",")))
 
 
 def run_name(settings):
@@ -102,7 +110,7 @@ def plot(rows, noise, path):
                 ("error_k_late", r"$\langle k\rangle$ after it"), ("error_fall", "fall of the grains")]
     for ax, (measure, label) in zip(axes, measures):
         for setting in dict.fromkeys(r["setting"] for r in rows if r["setting"] not in ("reference", "seed")):
-            mine = sorted((r for r in rows if r["setting"] == setting), key=lambda r: float(r["value"].split()[0]))
+            mine = sorted((r for r in rows if r["setting"] == setting), key=lambda r: float(r["value"].split()[0].split(",")[0]))
             ax.plot([r["cpu_s"] for r in mine], [max(r[measure], 1e-5) for r in mine], "o-", label=setting)
             for r in mine:
                 ax.annotate(r["value"].replace(" (default)", "*"), (r["cpu_s"], max(r[measure], 1e-5)),
@@ -130,7 +138,7 @@ def main():
 
     cases = [("reference", "tight", dict(REFERENCE)), ("default", "default", {})]
     for setting, values, default in SWEEPS:
-        cases += [(setting, value, {setting: value}) for value in values if value != default]
+        cases += [(setting, value, settings_of(setting, value)) for value in values if value != default]
     results = {}
     for setting, value, settings in cases:
         name = "reference" if settings == REFERENCE else run_name(settings)

@@ -28,11 +28,17 @@ constexpr double dt_s = 2e-5;
 constexpr double d_m = 140e-6;
 constexpr ProjectionScheme both_schemes[] = {ProjectionScheme::jacobi, ProjectionScheme::coloured_gauss_seidel};
 
+/// A residual tolerance relative to g Δt², the gap change that gravity alone makes in one step
+/// (the scale of the resting tests; moving grains scale it by their speed over g Δt).
+double residual_tolerance_m(double relative) {
+  return relative * gravity_mps2 * dt_s * dt_s;
+}
+
 grt::ProjectionSettings settings(ProjectionScheme scheme, double tolerance = 1e-14, int max_iterations = 100000) {
   grt::ProjectionSettings s;
   s.scheme = scheme;
   s.dt_s = dt_s;
-  s.relative_tolerance = tolerance;
+  s.residual_tolerance_m = residual_tolerance_m(tolerance);
   s.max_iterations = max_iterations;
   s.jacobi_relaxation = 0.3;
   return s;
@@ -288,9 +294,10 @@ TYPED_TEST(ContactProjection, HexagonalPileSettlesWithoutOverlapOrEnergyGain) {
   const double fall_m = gravity_mps2 * dt_s * dt_s;
   for (const auto scheme : both_schemes) {
     SCOPED_TRACE(int(scheme));
-    const auto s = solve<TypeParam>(g, b, settings(scheme, 1e-8));
+    // To 1e-6 of the fall of one step: well inside the overlap tolerance checked below.
+    const auto s = solve<TypeParam>(g, b, settings(scheme, 1e-6));
     ASSERT_TRUE(s.report.converged);
-    // No overlap beyond 1e-4 of the free fall of one step (the sweeps reach ~1e-15 m here).
+    // No overlap beyond 1e-4 of the free fall of one step.
     const double overlap_tolerance_m = 1e-4 * fall_m;
     EXPECT_LE(s.report.max_gap_violation_m, overlap_tolerance_m);
     expect_solves_contact_problem(g, s, overlap_tolerance_m, 1e-6 * HostGrains::mass_kg(d_m) * gravity_mps2 * dt_s);
@@ -309,8 +316,10 @@ TYPED_TEST(ContactProjection, HexagonalPileSettlesWithoutOverlapOrEnergyGain) {
 namespace {
 
 // Random grains of about d_m in a box, overlapping a little, velocities up to 0.1 m/s.
+constexpr double random_speed_mps = 0.1;
+
 HostGrains random_grains(int n, double width, double height, unsigned seed) {
-  return grt::test::random_grains(n, width, height, d_m, seed, 0.1);
+  return grt::test::random_grains(n, width, height, d_m, seed, random_speed_mps);
 }
 
 // The serial reference: plain projected Gauss–Seidel in contact order, to a relative change of
@@ -348,7 +357,7 @@ template <class Space>
 void expect_matches_reference(const HostGrains& g, const grt::DetectionSettings& b) {
   for (const auto scheme : both_schemes) {
     SCOPED_TRACE(int(scheme));
-    const auto s = solve<Space>(g, b, settings(scheme, 1e-13));
+    const auto s = solve<Space>(g, b, settings(scheme, 1e-13 * random_speed_mps / (gravity_mps2 * dt_s)));
     EXPECT_TRUE(s.report.converged);
     std::vector<double> vx, vy;
     reference_velocities(g, s.contacts, vx, vy);
@@ -437,7 +446,7 @@ TYPED_TEST(ContactProjection, OverRelaxedGaussSeidelReachesTheSameSolutionSooner
 
   grt::DetectionSettings b;
   const auto pile = hexagonal_pile(10, 6, 1e-6, b);
-  sor.relative_tolerance = 1e-8;
+  sor.residual_tolerance_m = residual_tolerance_m(1e-8);
   const auto settled = solve<TypeParam>(pile, b, sor);
   ASSERT_TRUE(settled.report.converged);
   expect_solves_contact_problem(pile, settled, 1e-4 * gravity_mps2 * dt_s * dt_s,

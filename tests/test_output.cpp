@@ -117,7 +117,7 @@ grt::StepStats sample_stats(int step, std::size_t phases) {
   s.time_s = 1e-5 * step;
   s.dt_s = 1e-5 + 1e-9 * step;
   s.contact_iterations = 10 + step;
-  s.contact_residual = 1e-7 / (step + 1);
+  s.contact_residual_m = 1e-7 / (step + 1);
   s.pressure_iterations = 3 * step;
   s.pressure_residual = 1e-10 * step;
   s.max_overlap_m = 1e-9 * step;
@@ -248,7 +248,7 @@ TEST(OutputFile, WritesOneStatsRowPerStep) {
   const auto time = file.read<double>("/stats/time_s");
   const auto dt = file.read<double>("/stats/dt_s");
   const auto contact_iterations = file.read<std::int32_t>("/stats/contact_iterations");
-  const auto contact_residual = file.read<double>("/stats/contact_residual");
+  const auto contact_residual = file.read<double>("/stats/contact_residual_m");
   const auto pressure_iterations = file.read<std::int32_t>("/stats/pressure_iterations");
   const auto pressure_residual = file.read<double>("/stats/pressure_residual");
   const auto max_overlap = file.read<double>("/stats/max_overlap_m");
@@ -260,7 +260,7 @@ TEST(OutputFile, WritesOneStatsRowPerStep) {
     EXPECT_EQ(time[s], expected.time_s);
     EXPECT_EQ(dt[s], expected.dt_s);
     EXPECT_EQ(contact_iterations[s], expected.contact_iterations);
-    EXPECT_EQ(contact_residual[s], expected.contact_residual);
+    EXPECT_EQ(contact_residual[s], expected.contact_residual_m);
     EXPECT_EQ(pressure_iterations[s], expected.pressure_iterations);
     EXPECT_EQ(pressure_residual[s], expected.pressure_residual);
     EXPECT_EQ(max_overlap[s], expected.max_overlap_m);

@@ -31,7 +31,7 @@ constexpr double gravity_mps2 = 9.81;
 /// hyperstatic pile's contacts unconverged (violations ~4e-9 m per step, which overlap recovery
 /// pushes apart the next step), so the grains jitter; 1000 sweeps to 1e-6 bring the violations
 /// to ~1e-11 m.
-const std::vector<std::string> tight_contacts = {"contacts.tolerance=1e-6", "contacts.max_iterations=1000"};
+const std::vector<std::string> tight_contacts = {"contacts.tolerance_d=1e-9", "contacts.max_iterations=1000"};
 
 /// A measured number in the test report (XML output), to three significant digits.
 void record_value(const std::string& name, double value) {
@@ -255,8 +255,8 @@ EnergyHistory energy_history(grt::Simulation<Space>& sim, int steps, Energy&& en
   return h;
 }
 
-EnergyHistory kinetic_energy_without_gravity(double sigma_mps) {
-  const grt::Scene scene = grt::test::small_scene();
+EnergyHistory kinetic_energy_without_gravity(double sigma_mps, const std::vector<std::string>& contacts = {}) {
+  const grt::Scene scene = grt::test::small_scene(contacts);
   grt::Simulation<Space> sim(scene, no_gas_no_gravity, packing_with_random_velocities(scene, sigma_mps));
   return energy_history(sim, 300, [&] { return sim.kinetic_energy_J(); });
 }
@@ -294,7 +294,10 @@ TEST(Energy, KineticEnergyNeverGrowsWithoutASource) {
   // Gas off, gravity off, a dense packing with random velocities (σ = 1 cm/s): frictionless,
   // perfectly inelastic contacts only take energy out; nothing puts it in. Measured: KE drops
   // to 28 % in the first step (most relative velocities point into contacts) and never rises.
-  const EnergyHistory h = kinetic_energy_without_gravity(0.01);
+  // That is a property of the solved contact problem, so the contacts are solved tightly: a
+  // solve stopped at contacts.tolerance_d leaves velocity errors of up to tolerance_d·d̄/Δt,
+  // whose energy (~1e-16 J at the default 1e-5) can show as a rise.
+  const EnergyHistory h = kinetic_energy_without_gravity(0.01, tight_contacts);
   record_value("final_over_initial", h.final_J / h.initial_J);
   record_value("largest_rise_J", h.largest_rise_J);
   EXPECT_LT(h.final_J, 0.5 * h.initial_J);

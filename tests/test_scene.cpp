@@ -327,7 +327,7 @@ grt::Scene random_scene(std::mt19937_64& rng) {
   s.time.max_displacement_d = uniform(0.01, 1.0);
   s.contacts.scheme = coin() ? grt::ContactScheme::jacobi : grt::ContactScheme::gauss_seidel;
   s.contacts.relaxation = uniform(0.1, 1.9);
-  s.contacts.tolerance = uniform(1e-8, 0.1);
+  s.contacts.tolerance_d = uniform(1e-8, 0.1);
   s.contacts.max_iterations = integer(1, 100000);
   s.contacts.alert_distance_d = uniform(0, 1);
   s.contacts.overlap_recovery = uniform(0.01, 1.0);
@@ -374,7 +374,7 @@ void expect_identical(const grt::Scene& a, const grt::Scene& b) {
   EXPECT_EQ(a.time.max_displacement_d, b.time.max_displacement_d);
   EXPECT_EQ(a.contacts.scheme, b.contacts.scheme);
   EXPECT_EQ(a.contacts.relaxation, b.contacts.relaxation);
-  EXPECT_EQ(a.contacts.tolerance, b.contacts.tolerance);
+  EXPECT_EQ(a.contacts.tolerance_d, b.contacts.tolerance_d);
   EXPECT_EQ(a.contacts.max_iterations, b.contacts.max_iterations);
   EXPECT_EQ(a.contacts.alert_distance_d, b.contacts.alert_distance_d);
   EXPECT_EQ(a.contacts.overlap_recovery, b.contacts.overlap_recovery);

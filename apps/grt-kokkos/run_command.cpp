@@ -167,7 +167,7 @@ class Run {
     stats.time_s = r.time_s;
     stats.dt_s = r.dt_s;
     stats.contact_iterations = r.contacts.iterations;
-    stats.contact_residual = r.contacts.relative_impulse_change;
+    stats.contact_residual_m = r.contacts.residual_m;
     stats.pressure_iterations = r.pressure.iterations;
     stats.pressure_residual = r.pressure.relative_residual;
     stats.max_overlap_m = r.max_overlap_m;

@@ -84,7 +84,7 @@ struct StepStats {
   double time_s = 0.0;  ///< simulated time at the end of the step
   double dt_s = 0.0;
   std::int32_t contact_iterations = 0;
-  double contact_residual = 0.0;  ///< largest relative impulse change of the last sweep
+  double contact_residual_m = 0.0;  ///< natural residual × Δt of the last sweep (m)
   std::int32_t pressure_iterations = 0;
   double pressure_residual = 0.0;
   double max_overlap_m = 0.0;  ///< largest grain–grain or grain–wall overlap

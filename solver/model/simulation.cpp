@@ -42,7 +42,7 @@ ContactStageSettings contact_settings(const Scene& scene, const std::vector<T>& 
   s.alert_distance_m = scene.contacts.alert_distance_d * scene.grains.diameter_m;
   s.projection.scheme = projection_scheme(scene.contacts.scheme);
   s.projection.overlap_recovery = scene.contacts.overlap_recovery;
-  s.projection.relative_tolerance = scene.contacts.tolerance;
+  s.projection.residual_tolerance_m = scene.contacts.tolerance_d * scene.grains.diameter_m;
   s.projection.max_iterations = int(scene.contacts.max_iterations);
   // The scene's one relaxation factor belongs to the scheme it selects.
   s.projection.jacobi_relaxation = scene.contacts.relaxation;

@@ -84,7 +84,7 @@ struct Scene {
   struct Contacts {
     ContactScheme scheme = ContactScheme::gauss_seidel;
     double relaxation = 1.0;           ///< factor on each impulse update
-    double tolerance = 1e-3;           ///< largest relative impulse change per sweep
+    double tolerance_d = 1e-5;         ///< natural residual × Δt of a sweep, in mean diameters
     std::int64_t max_iterations = 50;  ///< sweeps per step
     double alert_distance_d = 0.2;     ///< contacts are pairs with gap below this
     double overlap_recovery = 0.2;     ///< fraction of an overlap removed per step

@@ -124,7 +124,7 @@ void for_each_field(Visitor&& visit) {
 
   GRT_SCENE_FIELD(contacts.scheme);
   GRT_SCENE_FIELD(contacts.relaxation, over_relaxation);
-  GRT_SCENE_FIELD(contacts.tolerance, open_unit);
+  GRT_SCENE_FIELD(contacts.tolerance_d, open_unit);
   GRT_SCENE_FIELD(contacts.max_iterations, at_least_one);
   GRT_SCENE_FIELD(contacts.alert_distance_d, closed_unit);
   GRT_SCENE_FIELD(contacts.overlap_recovery, up_to_one);
