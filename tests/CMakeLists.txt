@@ -34,8 +34,8 @@ target_link_libraries(test_pressure PRIVATE Eigen3::Eigen)
 
 # Output files are also checked by an independent reader (h5py); those checks skip without it.
 set(GRT_TEST_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python 3 with numpy and h5py for the output tests")
-grt_add_test(test_output test_output.cpp test_analyze.cpp)
-# The tests read and corrupt files through the HDF5 wrapper of solver/io.
+grt_add_test(test_output test_output.cpp test_analyze.cpp test_snapshot_checks.cpp)
+# The tests read and corrupt files through the HDF5 wrapper of solver/io and the HDF5 C API.
 find_package(HDF5 REQUIRED COMPONENTS C)
 target_link_libraries(test_output PRIVATE HDF5::HDF5)
 target_compile_definitions(test_output PRIVATE GRT_TEST_PYTHON="${GRT_TEST_PYTHON}"

@@ -12,6 +12,7 @@
 
 #include "backends.hpp"
 #include "small_scenes.hpp"
+#include "solver/io/snapshot_checks.hpp"
 #include "solver/model/initial_packing.hpp"
 #include "solver/model/simulation.hpp"
 #include "solver/model/simulation_checkpoint.hpp"
@@ -133,6 +134,18 @@ TEST(Simulation, RestartFromCheckpointFileIsBitIdentical) {
   EXPECT_EQ(a.position_m, b.position_m);
   EXPECT_EQ(a.velocity_mps, b.velocity_mps);
   EXPECT_EQ(a.overpressure_Pa, b.overpressure_Pa);
+}
+
+TEST(Simulation, ACheckpointOfARealRunPassesTheValueChecksOfAFileReadBack) {
+  // The checks on files read back must accept every state a run writes: settled grains in
+  // contact with each other and the top wall, warm-start impulses, the gas fields of a step.
+  const grt::Scene scene = small_scene();
+  grt::Simulation<Space> sim(scene, grt::SimulationPhysics::of(scene), settled_grains());
+  for (int s = 0; s < 30; ++s) sim.advance();
+  const grt::CheckpointState checkpoint = grt::checkpoint_of(sim.snapshot(), grt::scene_node_grid(scene), scene);
+  ASSERT_GT(checkpoint.contact_keys.size(), checkpoint.grain_count()) << "a packing has more contacts than grains";
+  EXPECT_NO_THROW(grt::check_snapshot_values(checkpoint, scene, "run.ckpt", grt::SnapshotUse::restart));
+  EXPECT_NO_THROW(grt::check_snapshot_values(checkpoint, scene, "run.ckpt", grt::SnapshotUse::packing));
 }
 
 TEST(Simulation, GasOffSnapshotContinuesWithTheGasAtAmbientPressure) {

@@ -16,6 +16,7 @@
 #include "solver/io/checkpoint.hpp"
 #include "solver/io/file_io.hpp"
 #include "solver/io/output_file.hpp"
+#include "solver/io/snapshot_checks.hpp"
 #include "solver/model/device_info.hpp"
 #include "solver/model/frame_sampler.hpp"
 #include "solver/model/initial_packing.hpp"
@@ -72,6 +73,7 @@ PlacedGrains load_packing(const std::string& path, const Scene& scene) {
     throw FileError(path +
                     ": the packing was made for another cell or other grains (cell, count, diameter and "
                     "polydispersity must match the scene)");
+  check_snapshot_values(c, scene, path, SnapshotUse::packing);
   return placed_grains(c.position_m, c.diameter_m);
 }
 
@@ -250,7 +252,9 @@ class Run {
 Scene resolve_scene(const RunOptions& o, std::optional<CheckpointState>& restart) {
   if (!o.restart_path.empty()) {
     restart = read_checkpoint(o.restart_path);
-    return parse_scene(restart->scene_toml, o.restart_path + " (scene)", o.overrides);
+    Scene scene = parse_scene(restart->scene_toml, o.restart_path + " (scene)", o.overrides);
+    check_snapshot_values(*restart, scene, o.restart_path, SnapshotUse::restart);
+    return scene;
   }
   return o.scene_path.empty() ? default_scene(o.overrides) : parse_scene_file(o.scene_path, o.overrides);
 }
