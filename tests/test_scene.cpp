@@ -325,6 +325,7 @@ grt::Scene random_scene(std::mt19937_64& rng) {
   s.time.dt_max_s = uniform(1e-5, 1e-3);
   s.time.dt_s = uniform(s.time.dt_min_s, s.time.dt_max_s);
   s.time.max_displacement_d = uniform(0.01, 1.0);
+  s.time.max_steps_at_dt_min = integer(1, 100000);
   s.contacts.scheme = coin() ? grt::ContactScheme::jacobi : grt::ContactScheme::gauss_seidel;
   s.contacts.relaxation = uniform(0.1, 1.9);
   s.contacts.tolerance = uniform(1e-8, 0.1);
@@ -372,6 +373,7 @@ void expect_identical(const grt::Scene& a, const grt::Scene& b) {
   EXPECT_EQ(a.time.dt_min_s, b.time.dt_min_s);
   EXPECT_EQ(a.time.dt_max_s, b.time.dt_max_s);
   EXPECT_EQ(a.time.max_displacement_d, b.time.max_displacement_d);
+  EXPECT_EQ(a.time.max_steps_at_dt_min, b.time.max_steps_at_dt_min);
   EXPECT_EQ(a.contacts.scheme, b.contacts.scheme);
   EXPECT_EQ(a.contacts.relaxation, b.contacts.relaxation);
   EXPECT_EQ(a.contacts.tolerance, b.contacts.tolerance);
@@ -417,7 +419,7 @@ TEST(Scene, ToTomlWritesEveryKey) {
     EXPECT_NE(text.find(line, at), std::string::npos) << key << " missing in\n" << text;
   }
   // A new key must be added to random_scene and expect_identical above, and to docs/scenes.md.
-  EXPECT_EQ(grt::scene_keys().size(), 40u);
+  EXPECT_EQ(grt::scene_keys().size(), 41u);
 }
 
 TEST(Scene, EqualityNoticesChanges) {

@@ -1,7 +1,8 @@
 // The coupled time step on small scenes: a settled packing, gas conservation over a coupled
 // run in a closed cell, grains inside the cell with bounded overlap, gas off => no gas work,
-// bit-identical restarts from a snapshot, a dry snapshot continued with the gas on, and bitwise
-// agreement of Serial and the default space.
+// bit-identical restarts from a snapshot, a real checkpoint passing the value checks of a file
+// read back, a dry snapshot continued with the gas on, the time step held at its floor, and
+// bitwise agreement of Serial and the default space.
 
 #include <gtest/gtest.h>
 
@@ -179,4 +180,73 @@ TEST(Simulation, SnapshotOfAnotherGridIsAClearError) {
 TEST(SimulationDeterminism, SerialAndDefaultSpaceAgreeBitwise) {
   const grt::Scene scene = small_scene();
   EXPECT_EQ(run_positions<grt::test::SerialSpace>(scene, 30), run_positions<grt::test::DefaultSpace>(scene, 30));
+}
+
+namespace {
+
+/// Three grains at rest in the middle of the small cell, grain 1 moving up at `speed_mps`, the
+/// step at time.dt_min_s.
+grt::SimulationSnapshot three_grains(const grt::Scene& scene, double speed_mps) {
+  grt::SimulationSnapshot s;
+  s.next_dt_s = scene.time.dt_min_s;
+  s.position_m = {1.0e-3, 1.5e-3, 1.5e-3, 1.5e-3, 2.0e-3, 1.5e-3};
+  s.velocity_mps = {0.0, 0.0, 0.0, speed_mps, 0.0, 0.0};
+  s.diameter_m = {140e-6, 140e-6, 140e-6};
+  return s;
+}
+
+}  // namespace
+
+TEST(TimeStepControl, SaysWhichLimitHoldsTheStepAtItsFloor) {
+  const grt::Scene scene = small_scene();  // dt in [1e-7, 1e-4] s, 0.1 d per step
+  const grt::TimeStepControl control(scene.time, 140e-6);
+  const double dt_min = scene.time.dt_min_s;
+  // 0.1 · 140 µm at 300 m/s asks for 4.7e-8 s, below the floor.
+  const grt::NextStep fast = control.next_step(1e-5, 300.0, true);
+  EXPECT_EQ(fast.dt_s, dt_min);
+  EXPECT_NE(fast.held_at_dt_min_by.find("displacement limit"), std::string::npos) << fast.held_at_dt_min_by;
+  // Unconverged contacts keep a step at the floor from growing.
+  const grt::NextStep stuck = control.next_step(dt_min, 0.01, false);
+  EXPECT_EQ(stuck.dt_s, dt_min);
+  EXPECT_NE(stuck.held_at_dt_min_by.find("contacts.max_iterations"), std::string::npos) << stuck.held_at_dt_min_by;
+  // Converged, the step grows off the floor; slow grains leave it where the growth puts it.
+  EXPECT_EQ(control.next_step(dt_min, 0.01, true).dt_s, 1.25 * dt_min);
+  EXPECT_TRUE(control.next_step(dt_min, 0.01, true).held_at_dt_min_by.empty());
+  // A scene whose floor is also its ceiling asks for that step; a fixed step is never held.
+  const grt::TimeStepControl pinned(small_scene({"time.dt_max_s=1e-7", "time.dt_s=1e-7"}).time, 140e-6);
+  EXPECT_TRUE(pinned.next_step(dt_min, 300.0, false).held_at_dt_min_by.empty());
+  const grt::TimeStepControl fixed(small_scene({"time.dt_mode=\"fixed\""}).time, 140e-6);
+  EXPECT_TRUE(fixed.next_step(2e-5, 300.0, false).held_at_dt_min_by.empty());
+}
+
+TEST(Simulation, AStepHeldAtItsFloorFailsAfterMaxStepsAtDtMinNamingTheLimitAndTheGrain) {
+  // Grain 1 at 300 m/s: the displacement limit asks for 4.7e-8 s < dt_min = 1e-7 s every step
+  // (it moves 0.2 d per step, far from any wall and grain in 4 steps).
+  const grt::Scene scene = small_scene({"gas.enabled=false", "time.max_steps_at_dt_min=4", "time.dt_s=1e-7"});
+  grt::Simulation<Space> sim(scene, grt::SimulationPhysics::of(scene), three_grains(scene, 300.0));
+  for (int s = 0; s < 3; ++s) ASSERT_NO_THROW(sim.advance()) << "step " << s + 1;
+  try {
+    sim.advance();
+    FAIL() << "4 steps held at dt_min did not stop the run";
+  } catch (const grt::SimulationError& error) {
+    const std::string what = error.what();
+    EXPECT_EQ(error.step(), 4);
+    EXPECT_EQ(error.quantity(), "time step collapsed");
+    for (const char* part : {"time.dt_min_s = 1e-07 s for 4 steps in a row", "time.max_displacement_d",
+                             "moves at 300 m/s", "the fastest grain is 1 at"})
+      EXPECT_NE(what.find(part), std::string::npos) << part << " not in: " << what;
+  }
+}
+
+TEST(Simulation, AnImpactThatHoldsTheStepAtItsFloorBrieflyLetsTheRunGoOn) {
+  // Grain 1 at 300 m/s, 50 µm below the top wall: held at dt_min while it flies (0.2 d per
+  // step), then the perfectly inelastic wall stops it and the step grows again; with a bound of
+  // 3 steps in a row the run goes on.
+  const grt::Scene scene = small_scene({"gas.enabled=false", "time.max_steps_at_dt_min=3", "time.dt_s=1e-7"});
+  grt::SimulationSnapshot start = three_grains(scene, 300.0);
+  start.position_m[3] = scene.cell.height_m - 70e-6 - 50e-6;
+  grt::Simulation<Space> sim(scene, grt::SimulationPhysics::of(scene), start);
+  EXPECT_EQ(sim.advance().next_dt_s, scene.time.dt_min_s) << "the flight holds the step at its floor";
+  for (int s = 1; s < 20; ++s) ASSERT_NO_THROW(sim.advance()) << "step " << s + 1;
+  EXPECT_GT(sim.next_dt_s(), scene.time.dt_min_s);
 }

@@ -206,9 +206,30 @@ StepReport Simulation<ExecSpace>::advance() {
   report.time_s = time_s_;
   last_dt_s_ = dt;
   check(report);
-  next_dt_s_ = dt_control_.next_dt_s(dt, report.health.max_speed_mps, report.contacts.converged);
+  const NextStep next = dt_control_.next_step(dt, report.health.max_speed_mps, report.contacts.converged);
+  next_dt_s_ = next.dt_s;
   report.next_dt_s = next_dt_s_;
+  check_step_collapse(report, next.held_at_dt_min_by);
   return report;
+}
+
+template <class ExecSpace>
+void Simulation<ExecSpace>::check_step_collapse(const StepReport& r, const std::string& held_by) {
+  steps_at_dt_min_ = held_by.empty() ? 0 : steps_at_dt_min_ + 1;
+  if (steps_at_dt_min_ < scene_.time.max_steps_at_dt_min) return;
+  // Once, at the failure: the fastest grain on the host.
+  const std::vector<Real> v = to_host_rows<Real>(grains_.velocity_mps);
+  const std::vector<Real> x = to_host_rows<Real>(grains_.position_m);
+  std::size_t fastest = 0;
+  for (std::size_t i = 1; 2 * i < v.size(); ++i)
+    if (std::hypot(v[2 * i], v[2 * i + 1]) > std::hypot(v[2 * fastest], v[2 * fastest + 1])) fastest = i;
+  std::ostringstream detail;
+  detail << "held at time.dt_min_s = " << scene_.time.dt_min_s << " s for " << steps_at_dt_min_
+         << " steps in a row (time.max_steps_at_dt_min) by " << held_by;
+  if (!v.empty())
+    detail << "; the fastest grain is " << fastest << " at (" << x[2 * fastest] << ", " << x[2 * fastest + 1]
+           << ") m with velocity (" << v[2 * fastest] << ", " << v[2 * fastest + 1] << ") m/s";
+  throw SimulationError(r.step, r.time_s, "time step collapsed", detail.str());
 }
 
 template <class ExecSpace>

@@ -7,8 +7,8 @@
 //
 // With the gas off, smoothing, pressure and gas force do not run at all. A step that breaks
 // (non-finite values, grains out of the cell, overlaps beyond the scene's bound, a pressure
-// solve that did not converge) throws SimulationError naming the step, the time and the
-// quantity.
+// solve that did not converge, a step held at time.dt_min_s for time.max_steps_at_dt_min steps)
+// throws SimulationError naming the step, the time and the quantity.
 
 #include <Kokkos_Core.hpp>
 
@@ -115,6 +115,8 @@ class Simulation {
 
  private:
   void check(const StepReport& report) const;
+  /// Counts the steps in a row that a limit holds at time.dt_min_s; throws at time.max_steps_at_dt_min.
+  void check_step_collapse(const StepReport& report, const std::string& held_by);
   void allocate_grains(std::size_t n);
   void restore_gas(const SimulationSnapshot& snapshot);
 
@@ -128,6 +130,7 @@ class Simulation {
   PhaseTimer timer_;
   long step_ = 0;
   double time_s_ = 0.0, last_dt_s_ = 0.0, next_dt_s_ = 0.0;
+  long steps_at_dt_min_ = 0;  ///< in a row, held there by a limit (not part of a snapshot)
 };
 
 }  // namespace grt

@@ -80,6 +80,8 @@ struct Scene {
     double dt_min_s = 1e-7;           ///< adaptive lower bound
     double dt_max_s = 1e-4;           ///< adaptive upper bound
     double max_displacement_d = 0.1;  ///< adaptive: largest grain displacement per step
+    /// adaptive: steps in a row that a limit may hold Δt at dt_min_s before the run fails
+    std::int64_t max_steps_at_dt_min = 1000;
   };
   struct Contacts {
     ContactScheme scheme = ContactScheme::gauss_seidel;

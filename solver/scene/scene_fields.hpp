@@ -121,6 +121,7 @@ void for_each_field(Visitor&& visit) {
   GRT_SCENE_FIELD(time.dt_min_s, positive);
   GRT_SCENE_FIELD(time.dt_max_s, positive);
   GRT_SCENE_FIELD(time.max_displacement_d, up_to_one);
+  GRT_SCENE_FIELD(time.max_steps_at_dt_min, at_least_one);
 
   GRT_SCENE_FIELD(contacts.scheme);
   GRT_SCENE_FIELD(contacts.relaxation, over_relaxation);
