@@ -1,7 +1,8 @@
 """Checks of grt-kokkos output files by an independent reader (h5py, xml.etree), run by test_output.
 
     output_check.py frames FILE.h5       prints the number of frames (/time) and of /stats rows
-    output_check.py xdmf FILE.xmf        validates the XDMF sidecar against the HDF5 file it names
+    output_check.py xdmf FILE.xmf        validates the XDMF sidecar against the HDF5 file it names: each frame's
+                                         view /xdmf/frame_<k>/... reads as row k of its dataset
 
 Exit status 0 on success; otherwise a message on stderr.
 """
@@ -55,27 +56,21 @@ def open_heavy(item, directory, files):
 
 
 def resolve(item, directory, files):
-    """The values a DataItem stands for: XML numbers, an HDF dataset, or a HyperSlab of one."""
-    kind = item.get("ItemType", "Uniform")
-    if kind == "HyperSlab":
-        selection, source = list(item)
-        rank = dims(selection)[1]
-        if dims(selection)[0] != 3:
-            fail("HyperSlab selection must be 3 x rank")
-        start, stride, count = (np.array(numbers(selection)[k * rank:(k + 1) * rank], dtype=int) for k in range(3))
-        dataset = open_heavy(source, directory, files)
-        if len(dataset.shape) != rank:
-            fail("HyperSlab rank %d for a dataset of rank %d" % (rank, len(dataset.shape)))
-        last = start + (count - 1) * stride
-        if np.any(start < 0) or np.any(last >= np.array(dataset.shape)):
-            fail("HyperSlab %s..%s outside %s" % (start, last, dataset.shape))
-        if math.prod(count) != math.prod(dims(item)):
-            fail("HyperSlab selects %d values, its Dimensions %s hold %d" % (math.prod(count), dims(item), math.prod(dims(item))))
-        index = tuple(slice(s, s + c * t, t) for s, c, t in zip(start, count, stride))
-        return np.asarray(dataset[index]).reshape(dims(item))
+    """The values a DataItem stands for: XML numbers or an HDF dataset (a per-frame view)."""
+    if item.get("ItemType", "Uniform") != "Uniform":
+        fail("ParaView's Xdmf3 readers read plain DataItems only, not %s" % item.get("ItemType"))
     if item.get("Format", "XML") == "XML":
         return np.array(numbers(item)).reshape(dims(item))
     return np.asarray(open_heavy(item, directory, files)[()])
+
+
+def view_source(item):
+    """(dataset, frame) of a per-frame view /xdmf/frame_<k>/<dataset>, or None for another dataset."""
+    path = item.text.strip().partition(":")[2]
+    parts = path.split("/")
+    if len(parts) < 4 or parts[1] != "xdmf" or not parts[2].startswith("frame_"):
+        return None
+    return "/" + "/".join(parts[3:]), int(parts[2][len("frame_"):])
 
 
 def check_grains(grid, directory, files):
@@ -131,8 +126,16 @@ def check_series(series, check_grid, directory, files):
         times.append(float(grid.find("Time").get("Value")))
         shapes.add(check_grid(grid, directory, files))
         for item in grid.iter("DataItem"):
-            if item.get("ItemType") == "HyperSlab" and int(item[0].text.split()[0]) != frame:
-                fail("%s frame %d selects frame %s" % (series.get("Name"), frame, item[0].text.split()[0]))
+            source = view_source(item) if item.get("Format") == "HDF" else None
+            if source is None:
+                continue
+            dataset, selected = source
+            if selected != frame:
+                fail("%s frame %d reads frame %d" % (series.get("Name"), frame, selected))
+            h5 = next(iter(files.values()))
+            view = h5[item.text.strip().partition(":")[2]][()]
+            if not np.array_equal(view.reshape(h5[dataset].shape[1:]), h5[dataset][frame], equal_nan=True):
+                fail("%s differs from row %d of %s" % (item.text.strip(), frame, dataset))
     return times, shapes
 
 

@@ -571,11 +571,12 @@ TEST(Xdmf, DocumentNamesTheFileSafelyAndUsesTheRealPrecision) {
   series.real_bytes = 4;
   series.times_s = {0.1, 0.2};
   const std::string text = grt::xdmf_document(series);
-  EXPECT_NE(text.find("a&amp;b&lt;c&gt;.h5:/particles/position"), std::string::npos);
+  EXPECT_NE(text.find("a&amp;b&lt;c&gt;.h5:/xdmf/frame_1/particles/position"), std::string::npos);
   EXPECT_EQ(text.find("a&b"), std::string::npos);
-  EXPECT_NE(text.find("Dimensions=\"2 3 2\" NumberType=\"Float\" Precision=\"4\""), std::string::npos) << text;
-  EXPECT_NE(text.find("Dimensions=\"2 4 5\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">a&amp;b&lt;c&gt;"
-                      ".h5:/fields/pressure"),
+  EXPECT_EQ(text.find("HyperSlab"), std::string::npos) << "ParaView's Xdmf3 readers crash on HyperSlab DataItems";
+  EXPECT_NE(text.find("Dimensions=\"3 2\" NumberType=\"Float\" Precision=\"4\""), std::string::npos) << text;
+  EXPECT_NE(text.find("Dimensions=\"1 4 5\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">a&amp;b&lt;c&gt;"
+                      ".h5:/xdmf/frame_1/fields/pressure"),
             std::string::npos);
   EXPECT_NE(text.find("<Time Value=\"0.20000000000000001\"/>"), std::string::npos) << "times must read back exactly";
   EXPECT_EQ(grt::xdmf_path_for("out/run.h5"), "out/run.xmf");

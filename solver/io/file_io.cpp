@@ -78,6 +78,26 @@ void write_file_atomically(const std::string& path, const void* bytes, std::size
   }
 }
 
+void check_can_create(const std::string& path, bool overwrite) {
+  namespace fs = std::filesystem;
+  std::error_code ignored;
+  const fs::file_status status = fs::symlink_status(path, ignored);
+  if (fs::is_directory(status)) throw FileError(path + ": is a directory");
+  if (!overwrite && fs::exists(status))
+    throw FileError(path + ": exists; use --force to overwrite it (nothing was changed)");
+  const fs::path directory = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
+  if (!fs::is_directory(directory, ignored))
+    throw FileError(path + ": cannot create it: its directory " + directory.string() + " does not exist");
+  const std::string probe = path + ".probe";
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
+  if (fd < 0 && errno != EEXIST)
+    throw FileError(path + ": cannot create a file in " + directory.string() + ": " + std::strerror(errno));
+  if (fd >= 0) {
+    ::close(fd);
+    ::unlink(probe.c_str());
+  }
+}
+
 void remove_file_quietly(const std::string& path) noexcept {
   std::error_code ignored;
   std::filesystem::remove(path, ignored);

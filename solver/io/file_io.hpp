@@ -39,6 +39,13 @@ enum class Durability { atomic_only, synced };
 /// reason, e.g. "No space left on device").
 void write_file_atomically(const std::string& path, const void* bytes, std::size_t size, Durability durability);
 
+/// Throws FileError naming `path` unless a file can be created there: its directory exists and
+/// takes a new file (checked by creating and removing an empty probe file beside it, so a
+/// read-only file system or a missing permission are found too), `path` is not a directory, and,
+/// unless `overwrite`, `path` does not exist. Writes no data: for checking every path a run
+/// will write before it does any work.
+void check_can_create(const std::string& path, bool overwrite);
+
 /// Removes a file if it exists, ignoring every error (for clean-up paths that already throw).
 void remove_file_quietly(const std::string& path) noexcept;
 

@@ -206,6 +206,30 @@ Shape File::shape(const std::string& dataset) const {
   return dims;
 }
 
+void File::create_row_view(const std::string& view, const std::string& source, hsize_t row, const Shape& view_shape) {
+  Id set(check(H5Dopen2(id(), source.c_str(), H5P_DEFAULT), source, "cannot open dataset"), H5Dclose);
+  Id type(check(H5Dget_type(set.get()), source, "cannot get type"), H5Tclose);
+  Id source_space(check(H5Dget_space(set.get()), source, "cannot get dataspace"), H5Sclose);
+  const Shape rows = shape(source);
+  if (rows.empty() || row >= rows[0]) fail(source, "row " + std::to_string(row) + " out of range for the view " + view);
+  Shape start(rows.size(), 0), count = rows;
+  start[0] = row;
+  count[0] = 1;
+  check(H5Sselect_hyperslab(source_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), source,
+        "cannot select a row");
+  if (element_count(view_shape) != element_count(count))
+    fail(view, "a view must have as many elements as a row of " + source);
+  const Id view_space = simple_space(view_shape, path_, view);
+  Id dcpl(check(H5Pcreate(H5P_DATASET_CREATE), view, "cannot create dataset properties"), H5Pclose);
+  check(H5Pset_virtual(dcpl.get(), view_space.get(), ".", source.c_str(), source_space.get()), view,
+        "cannot map the view onto " + source);
+  const Id lcpl = link_creation_properties(path_, view);
+  Id created(check(H5Dcreate2(id(), view.c_str(), type.get(), view_space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT),
+                   view, "cannot create the view"),
+             H5Dclose);
+  check(created.close(), view, "cannot close the view");
+}
+
 void File::write_raw(const std::string& dataset, hid_t memory_type, hid_t file_type, const void* values,
                      const Shape& shape) {
   const Id space = simple_space(shape, path_, dataset);

@@ -114,6 +114,11 @@ class File {
   /// Names of the links in a group, in increasing name order.
   std::vector<std::string> member_names(const std::string& group) const;
   Shape shape(const std::string& dataset) const;
+  /// Creates `view`, a virtual dataset (HDF5 ≥ 1.10) that reads as row `row` of the dataset
+  /// `source` of this file, in `shape` (as many elements as a row of `source`), with the type
+  /// of `source` and no data of its own. For readers that take whole datasets only (ParaView's
+  /// Xdmf3 readers cannot read an XDMF HyperSlab).
+  void create_row_view(const std::string& view, const std::string& source, hsize_t row, const Shape& view_shape);
 
   template <class T>
   void write(const std::string& dataset, const T* values, const Shape& shape) {

@@ -247,12 +247,12 @@ void OutputFile::write_header(const OutputSetup& setup) {
   datasets.create<double>("/stats/pressure_residual", {}, "1", "pressure solver residual, (step)");
   datasets.create<double>("/stats/max_overlap_m", {}, "m",
                           "largest overlap of two grains or a grain and a wall, (step)");
-  datasets.create<double>("/stats/gas_content_Pa_m2", {}, "Pa m2",
+  datasets.create<double>("/stats/gas_content_Pa_m2", {}, "Pa m^2",
                           "gas content sum of porosity x pressure x control area, conserved in the closed cell; "
                           "NaN with the gas off, (step)");
   if (phase_count_ > 0) {
     datasets.create<double>("/stats/phase_wall_time_s", {phase_count_}, "s",
-                            "wall time of each phase of the step, (step, phase); phases in attribute 'phases'");
+                            "wall time of each phase of the step, phases named in attribute 'phases', (step, phase)");
     file.set_attribute("/stats/phase_wall_time_s", "phases", setup.phase_names);
   }
 }
@@ -271,6 +271,9 @@ void OutputFile::append_frame(const OutputFrame& frame) {
   datasets.append("/fields/grain_velocity", frame.grain_velocity_mps.data, 1);
   datasets.append("/particles/position", frame.position_m.data, 1);
   datasets.append("/particles/velocity", frame.velocity_mps.data, 1);
+  if (write_xdmf_)
+    for (const XdmfFrameView& v : xdmf_frame_views(times_s_.size(), grid_, grain_count_))
+      file_->create_row_view(v.view, v.source, times_s_.size(), to_shape(v.shape));
   // /time last: a reader counts a frame as complete once its time is there.
   datasets.append("/step", &frame.step, 1);
   datasets.append("/time", &frame.time_s, 1);

@@ -48,14 +48,6 @@ std::string joined(const std::vector<std::size_t>& values) {
   return out;
 }
 
-/// One HDF5 dataset of shape (frames, row...) and the frame it is read at.
-struct FrameSlab {
-  std::string dataset;                ///< e.g. "/particles/position"
-  std::vector<std::size_t> row;       ///< the shape of one frame
-  std::vector<std::size_t> selected;  ///< Dimensions of the result (the row, or 1 × the row)
-  int precision_bytes;
-};
-
 class Writer {
  public:
   explicit Writer(const XdmfSeries& series) : series_(series), file_(escaped(series.hdf5_file)) {}
@@ -85,15 +77,13 @@ class Writer {
 
   void write_grains(std::size_t frame) {
     const std::size_t n = series_.grain_count;
-    const FrameSlab position{"/particles/position", {n, 2}, {n, 2}, series_.real_bytes};
-    const FrameSlab velocity{"/particles/velocity", {n, 2}, {n, 2}, series_.real_bytes};
     out_ << "   <Grid Name=\"grains_" << frame << "\" GridType=\"Uniform\">\n";
     write_time(frame);
     out_ << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\"/>\n"
          << "    <Geometry GeometryType=\"XY\">\n";
-    write_slab(position, frame);
+    write_view(frame, "/particles/position");
     out_ << "    </Geometry>\n";
-    write_attribute("velocity", "Vector", velocity, frame);
+    write_attribute("velocity", "Vector", frame, "/particles/velocity");
     out_ << "    <Attribute Name=\"diameter\" AttributeType=\"Scalar\" Center=\"Node\">\n";
     write_dataset("/particles/diameter", {n}, series_.real_bytes);
     out_ << "    </Attribute>\n"
@@ -102,9 +92,8 @@ class Writer {
 
   void write_fields(std::size_t frame) {
     const OutputGrid& g = series_.grid;
-    const std::size_t nx = std::size_t(g.nx), ny = std::size_t(g.ny);
     // A grid one node thick: XDMF lists extents, origin and spacing slowest axis first (z y x).
-    const std::vector<std::size_t> nodes{1, ny, nx}, vectors{1, ny, nx, 2};
+    const std::vector<std::size_t> nodes{1, std::size_t(g.ny), std::size_t(g.nx)};
     out_ << "   <Grid Name=\"fields_" << frame << "\" GridType=\"Uniform\">\n";
     write_time(frame);
     out_ << "    <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"" << joined(nodes) << "\"/>\n"
@@ -112,10 +101,9 @@ class Writer {
     write_xml_triple("Origin", 0.0, g.origin_y_m, g.origin_x_m);
     write_xml_triple("Spacing", g.dx_m, g.dy_m, g.dx_m);
     out_ << "    </Geometry>\n";
-    write_attribute("solid_fraction", "Scalar", {"/fields/solid_fraction", {ny, nx}, nodes, series_.real_bytes}, frame);
-    write_attribute("pressure", "Scalar", {"/fields/pressure", {ny, nx}, nodes, 8}, frame);
-    write_attribute("grain_velocity", "Vector", {"/fields/grain_velocity", {ny, nx, 2}, vectors, series_.real_bytes},
-                    frame);
+    write_attribute("solid_fraction", "Scalar", frame, "/fields/solid_fraction");
+    write_attribute("pressure", "Scalar", frame, "/fields/pressure");
+    write_attribute("grain_velocity", "Vector", frame, "/fields/grain_velocity");
     out_ << "   </Grid>\n";
   }
 
@@ -124,31 +112,21 @@ class Writer {
          << "Format=\"XML\">" << number(z) << " " << number(y) << " " << number(x) << "</DataItem>\n";
   }
 
-  void write_attribute(const char* name, const char* type, const FrameSlab& slab, std::size_t frame) {
+  void write_attribute(const char* name, const char* type, std::size_t frame, const std::string& source) {
     out_ << "    <Attribute Name=\"" << name << "\" AttributeType=\"" << type << "\" Center=\"Node\">\n";
-    write_slab(slab, frame);
+    write_view(frame, source);
     out_ << "    </Attribute>\n";
   }
 
-  /// The frame's row of a (frames, row...) dataset: start (frame, 0...), stride 1, count (1, row...).
-  void write_slab(const FrameSlab& slab, std::size_t frame) {
-    const std::size_t rank = slab.row.size() + 1;
-    std::vector<std::size_t> start(rank, 0), stride(rank, 1), count{1}, whole{series_.times_s.size()};
-    start[0] = frame;
-    count.insert(count.end(), slab.row.begin(), slab.row.end());
-    whole.insert(whole.end(), slab.row.begin(), slab.row.end());
-    out_ << "     <DataItem ItemType=\"HyperSlab\" Dimensions=\"" << joined(slab.selected)
-         << "\" NumberType=\"Float\" Precision=\"" << slab.precision_bytes << "\">\n"
-         << "      <DataItem Dimensions=\"3 " << rank << "\" NumberType=\"Int\" Precision=\"8\" Format=\"XML\">"
-         << joined(start) << "  " << joined(stride) << "  " << joined(count) << "</DataItem>\n";
-    write_dataset(slab.dataset, whole, slab.precision_bytes, "      ");
-    out_ << "     </DataItem>\n";
+  /// The frame's view of `source`; pressure is always float64, the other datasets Real.
+  void write_view(std::size_t frame, const std::string& source) {
+    for (const XdmfFrameView& v : xdmf_frame_views(frame, series_.grid, series_.grain_count))
+      if (v.source == source) write_dataset(v.view, v.shape, source == "/fields/pressure" ? 8 : series_.real_bytes);
   }
 
-  void write_dataset(const std::string& dataset, const std::vector<std::size_t>& shape, int precision_bytes,
-                     const char* indent = "     ") {
-    out_ << indent << "<DataItem Dimensions=\"" << joined(shape) << "\" NumberType=\"Float\" Precision=\""
-         << precision_bytes << "\" Format=\"HDF\">" << file_ << ":" << dataset << "</DataItem>\n";
+  void write_dataset(const std::string& dataset, const std::vector<std::size_t>& shape, int precision_bytes) {
+    out_ << "     <DataItem Dimensions=\"" << joined(shape) << "\" NumberType=\"Float\" Precision=\"" << precision_bytes
+         << "\" Format=\"HDF\">" << file_ << ":" << dataset << "</DataItem>\n";
   }
 
   const XdmfSeries& series_;
@@ -157,6 +135,20 @@ class Writer {
 };
 
 }  // namespace
+
+std::vector<XdmfFrameView> xdmf_frame_views(std::size_t frame, const OutputGrid& grid, std::size_t grain_count) {
+  const std::size_t nx = std::size_t(grid.nx), ny = std::size_t(grid.ny);
+  const std::string prefix = "/xdmf/frame_" + std::to_string(frame);
+  std::vector<XdmfFrameView> views;
+  for (const auto& [source, shape] :
+       std::vector<std::pair<std::string, std::vector<std::size_t>>>{{"/fields/solid_fraction", {1, ny, nx}},
+                                                                     {"/fields/pressure", {1, ny, nx}},
+                                                                     {"/fields/grain_velocity", {1, ny, nx, 2}},
+                                                                     {"/particles/position", {grain_count, 2}},
+                                                                     {"/particles/velocity", {grain_count, 2}}})
+    views.push_back({prefix + source, source, shape});
+  return views;
+}
 
 std::string xdmf_document(const XdmfSeries& series) {
   return Writer(series).document();
