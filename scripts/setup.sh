@@ -2,7 +2,7 @@
 # Installs what grt-kokkos needs on Debian 12 and provides a Kokkos with the OpenMP backend.
 # Idempotent: a second run checks and returns in seconds. Run as root (or with sudo available).
 #
-# Usage: scripts/setup.sh [--cuda]
+# Usage: scripts/setup.sh [--cuda] [--paraview]
 #   (no option)  Kokkos 3.4.1 with OpenMP + Serial, built from Debian's trilinos source package
 #                (or from KOKKOS_SOURCE_DIR) into GRT_KOKKOS_PREFIX or /opt/grt-kokkos/kokkos-3.4.1
 #   --cuda       Kokkos with CUDA + Serial, built from KOKKOS_SOURCE_DIR (required) with the CUDA
@@ -15,6 +15,8 @@
 #                and fails if an expected spot is not found. The copy's nvcc_wrapper (installed
 #                with Kokkos) defaults to the chosen architecture. Use the result with
 #                Kokkos_ROOT=<prefix> or GRT_KOKKOS_PREFIX=<prefix> when configuring grt-kokkos.
+#   --paraview   also install ParaView and its Python (Debian's paraview, python3-paraview; about
+#                830 MB here), for pvpython and the test paraview_readers, which is skipped without it
 #
 # Environment:
 #   Kokkos_ROOT        use this Kokkos install (must have OpenMP or CUDA enabled; not with --cuda)
@@ -28,9 +30,11 @@
 set -euo pipefail
 
 CUDA_MODE=0
+PARAVIEW=0
 for arg in "$@"; do
   case $arg in
     --cuda) CUDA_MODE=1 ;;
+    --paraview) PARAVIEW=1 ;;
     -h | --help)
       sed -n '2,/^set -euo/{/^set -euo/d;s/^# \{0,1\}//;p}' "$0"
       exit 0
@@ -50,6 +54,7 @@ PACKAGES=(g++ cmake ninja-build git pkg-config xz-utils
   libeigen3-dev libfftw3-dev libhdf5-dev hdf5-tools
   libgtest-dev libbenchmark-dev libtomlplusplus-dev libcli11-dev
   clang-format python3-numpy python3-matplotlib python3-h5py)
+((PARAVIEW)) && PACKAGES+=(paraview python3-paraview)
 KOKKOS_VERSION=3.4.1
 CACHE_DIR=${GRT_CACHE_DIR:-/var/cache/grt-kokkos}
 PREFIX=${GRT_KOKKOS_PREFIX:-/opt/grt-kokkos/kokkos-$KOKKOS_VERSION} # --cuda: set in provide_cuda_kokkos

@@ -42,3 +42,22 @@ target_compile_definitions(test_output PRIVATE GRT_TEST_PYTHON="${GRT_TEST_PYTHO
                                                GRT_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 grt_add_test(test_physics test_physics_checks.cpp)
 grt_add_test(test_stability test_stability.cpp)
+
+# The program as a user meets it (tests/cli_check.py): exit codes, paths checked before any work,
+# SIGKILL during the packing and the run; and a tiny run whose output the ParaView readers
+# (tests/paraview_check.py, skipped without pvpython) and docs/output-format.md are checked against.
+foreach(mode usage paths kills)
+  add_test(NAME cli_${mode} COMMAND ${GRT_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli_check.py ${mode}
+                                    $<TARGET_FILE:grt-kokkos>)
+  set_tests_properties(cli_${mode} PROPERTIES ENVIRONMENT "${GRT_TEST_ENVIRONMENT}")
+endforeach()
+set(GRT_TINY_RUN "${CMAKE_CURRENT_BINARY_DIR}/tiny-run")
+add_test(NAME tiny_run COMMAND ${GRT_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli_check.py tiny-run
+                               $<TARGET_FILE:grt-kokkos> ${GRT_TINY_RUN})
+set_tests_properties(tiny_run PROPERTIES ENVIRONMENT "${GRT_TEST_ENVIRONMENT}" FIXTURES_SETUP tiny_run)
+add_test(NAME paraview_readers COMMAND ${GRT_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_check.py
+                                       ${GRT_TINY_RUN}/run.xmf)
+set_tests_properties(paraview_readers PROPERTIES FIXTURES_REQUIRED tiny_run SKIP_RETURN_CODE 77)
+add_test(NAME output_docs COMMAND ${GRT_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_output_docs.py
+                                  ${PROJECT_SOURCE_DIR}/docs/output-format.md ${GRT_TINY_RUN}/run.h5)
+set_tests_properties(output_docs PROPERTIES FIXTURES_REQUIRED tiny_run)

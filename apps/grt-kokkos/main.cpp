@@ -68,7 +68,13 @@ int main(int argc, char* argv[]) {
       "analyze", "Analyse every frame of an output file: write /analysis into it and the CSV files beside it");
   const CLI::Option* threshold_option = add_analyze_options(*analyze, analyze_options, threshold);
 
-  CLI11_PARSE(app, program_argv.argc(), program_argv.argv());
+  try {
+    app.parse(program_argv.argc(), program_argv.argv());
+  } catch (const CLI::ParseError& error) {
+    // --help and --version end the parse with status 0; every usage error is status 2, as
+    // the README promises (CLI11's own codes, e.g. 108 for an excluded option, are not).
+    return app.exit(error) == 0 ? 0 : grt::run_bad_input;
+  }
 
   if (*info) std::cout << grt::info_report();
   if (*run) return grt::run_command(run_options);

@@ -16,6 +16,7 @@
 #include "solver/io/checkpoint.hpp"
 #include "solver/io/file_io.hpp"
 #include "solver/io/output_file.hpp"
+#include "solver/io/xdmf.hpp"
 #include "solver/model/device_info.hpp"
 #include "solver/model/frame_sampler.hpp"
 #include "solver/model/initial_packing.hpp"
@@ -58,8 +59,22 @@ std::string checkpoint_path_for(const std::string& output_path) {
   return fs::path(output_path).replace_extension(".ckpt").string();
 }
 
-void refuse_to_overwrite(const std::string& path, bool force) {
-  if (!force && fs::exists(path)) throw FileError(path + ": exists; use --force to overwrite it (nothing was changed)");
+/// Where a run that settles its packing keeps it when --save-packing names no file: beside the
+/// output, so that a rerun of the same output (after a kill, a failure, or with --force) reuses it.
+std::string packing_path_for(const std::string& output_path) {
+  return (fs::path(output_path).parent_path() / (stem_of(output_path) + "-packing.ckpt")).string();
+}
+
+/// The scene as far as the packing depends on it: the keys that settling does not read (the gas,
+/// the pressure solver, output, analysis, the end time) are set to their defaults.
+std::string packing_toml(Scene scene) {
+  const Scene defaults;
+  scene.gas = defaults.gas;
+  scene.pressure = defaults.pressure;
+  scene.output = defaults.output;
+  scene.analysis = defaults.analysis;
+  scene.time.end_s = defaults.time.end_s;
+  return to_toml(scene);
 }
 
 /// A packing file is a checkpoint at t = 0 of grains at rest. It must fit the scene it is used in.
@@ -91,8 +106,17 @@ PlacedGrains settle_packing(const Scene& scene) {
   return packing.grains;
 }
 
-void save_packing(const std::string& path, const Scene& scene, const PlacedGrains& g, bool force) {
-  refuse_to_overwrite(path, force);
+/// A packing saved by an earlier run of a scene that settles the same packing (same seed, cell,
+/// grains, contacts, time step and packing keys), so it can be used instead of settling anew:
+/// settling is deterministic, so the run is the same bit for bit. None if there is no such file.
+std::optional<PlacedGrains> saved_packing_of(const std::string& path, const Scene& scene) {
+  if (!fs::exists(path)) return std::nullopt;
+  const CheckpointState c = read_checkpoint(path);
+  if (packing_toml(parse_scene(c.scene_toml, path)) != packing_toml(scene)) return std::nullopt;
+  return placed_grains(c.position_m, c.diameter_m);
+}
+
+void save_packing(const std::string& path, const Scene& scene, const PlacedGrains& g) {
   GrainRows rows = grain_rows(g);
   SimulationSnapshot at_rest;  // t = 0, no contacts, no gas fields
   at_rest.velocity_mps.assign(rows.position_m.size(), Real(0));
@@ -118,7 +142,6 @@ class Run {
         frames_(scene.output.frame_interval_s, sim_->time_s()),
         checkpoints_(scene.output.checkpoint_interval_s, sim_->time_s()),
         analysis_cadence_(scene.analysis.enabled ? scene.analysis.interval_s : 0.0, sim_->time_s()) {
-    refuse_to_overwrite(checkpoint_path_, force);
     const auto diameters = sim_->snapshot().diameter_m;
     OutputSetup setup;
     setup.run = RunMetadata::for_build(build::collect_info(), scene.grains.seed, to_toml(scene));
@@ -172,10 +195,23 @@ class Run {
     stats.pressure_residual = r.pressure.relative_residual;
     stats.max_overlap_m = r.max_overlap_m;
     if (const auto* gas = sim_->gas()) stats.gas_content_Pa_m2 = gas->gas_content();
+    stats.phase_wall_time_s = step_phase_seconds();
     output_->append_step_stats(stats);
     if (frames_.due(r.time_s)) write_frame();
     if (analysis_cadence_.due(r.time_s)) analyze();
     if (checkpoints_.due(r.time_s)) write_checkpoint_now();
+  }
+
+  /// Each phase's wall time in the last step: the growth of the timer's running totals.
+  std::vector<double> step_phase_seconds() {
+    const auto& phases = sim_->timer().phases();
+    std::vector<double> seconds(phases.size());
+    phase_totals_s_.resize(phases.size(), 0.0);
+    for (std::size_t k = 0; k < phases.size(); ++k) {
+      seconds[k] = phases[k].seconds - phase_totals_s_[k];
+      phase_totals_s_[k] = phases[k].seconds;
+    }
+    return seconds;
   }
 
   void write_frame() {
@@ -243,6 +279,7 @@ class Run {
   std::optional<FrameAnalyzer> analyzer_;
   PhaseTimer io_{{"output", "analysis", "checkpoint"}};
   std::string mean_k_text_;
+  std::vector<double> phase_totals_s_;  ///< the timer's totals after the last recorded step
   long first_step_ = sim_->step();
   long last_frame_step_ = -1;  ///< step of the last frame written; none yet
 };
@@ -255,6 +292,33 @@ Scene resolve_scene(const RunOptions& o, std::optional<CheckpointState>& restart
   return o.scene_path.empty() ? default_scene(o.overrides) : parse_scene_file(o.scene_path, o.overrides);
 }
 
+/// The packing a run starts from: --packing's, else the one saved by an earlier run of this
+/// scene, else settled now and saved at once (so that a run killed later keeps it).
+PlacedGrains packing_for(const RunOptions& options, const Scene& scene, const std::string& packing_path) {
+  if (!options.packing_path.empty()) return load_packing(options.packing_path, scene);
+  if (auto saved = saved_packing_of(packing_path, scene)) {
+    std::fprintf(stderr, "packing: reusing the settled packing in %s, saved by an earlier run of this scene\n",
+                 packing_path.c_str());
+    return *std::move(saved);
+  }
+  const PlacedGrains packing = settle_packing(scene);
+  save_packing(packing_path, scene, packing);
+  return packing;
+}
+
+/// Every file the run will write, checked before any work (the packing takes minutes): each
+/// must be creatable and, without --force, must not exist. The packing file beside the output
+/// is exempt from the latter when it is reused.
+void check_paths(const RunOptions& options, const Scene& scene, const std::string& output_path,
+                 const std::string& packing_path) {
+  check_can_create(output_path, options.force);
+  check_can_create(xdmf_path_for(output_path), options.force);
+  check_can_create(checkpoint_path_for(output_path), options.force);
+  if (packing_path.empty()) return;
+  const bool reusable = options.save_packing_path.empty() && saved_packing_of(packing_path, scene).has_value();
+  check_can_create(packing_path, options.force || reusable);
+}
+
 }  // namespace
 
 int run_command(const RunOptions& options) {
@@ -262,7 +326,11 @@ int run_command(const RunOptions& options) {
     std::optional<CheckpointState> restart;
     const Scene scene = resolve_scene(options, restart);
     const std::string output_path = options.output_path.empty() ? default_output_path(options) : options.output_path;
-    refuse_to_overwrite(output_path, options.force);
+    const bool settles = !restart && options.packing_path.empty();
+    const std::string packing_path = !settles                             ? std::string()
+                                     : !options.save_packing_path.empty() ? options.save_packing_path
+                                                                          : packing_path_for(output_path);
+    check_paths(options, scene, output_path, packing_path);
     std::printf("# grt-kokkos %s: resolved scene\n%s\n", build::version, to_toml(scene).c_str());
     std::fflush(stdout);
 
@@ -273,10 +341,7 @@ int run_command(const RunOptions& options) {
                    static_cast<long long>(restart->step), restart->time_s);
       simulation = std::make_unique<Simulation<Space>>(scene, physics, snapshot_of(*restart));
     } else {
-      const PlacedGrains packing =
-          options.packing_path.empty() ? settle_packing(scene) : load_packing(options.packing_path, scene);
-      if (!options.save_packing_path.empty()) save_packing(options.save_packing_path, scene, packing, options.force);
-      simulation = std::make_unique<Simulation<Space>>(scene, physics, packing);
+      simulation = std::make_unique<Simulation<Space>>(scene, physics, packing_for(options, scene, packing_path));
     }
     Run run(scene, std::move(simulation), output_path, options.force);
     return run.execute();
