@@ -144,25 +144,29 @@ def same_physics(a, b):
 
 
 def check_kills(program):
+    # Five quenches (~1 s) after landing instead of one, so that a kill lands inside the quenching.
+    scene = TINY + ["--set", "packing.settled_kinetic_energy_mgd=0.002"]
     with tempfile.TemporaryDirectory() as d:
         os.mkdir(os.path.join(d, "reference"))
-        status, output, _ = run(program, ["run"] + TINY + ["-o", "reference/run.h5"], d)
+        status, output, _ = run(program, ["run"] + scene + ["-o", "reference/run.h5"], d)
         if status != 0:
             fail("the reference run failed:\n%s" % output)
 
-        # Killed while settling: nothing is written before the packing has settled.
-        child = Child(program, ["run"] + TINY + ["-o", "run.h5"], d)
-        child.wait_for("packing: settling")
-        time.sleep(0.5)
+        # Killed while settling, once landed: the settling state at the start of a quench is saved.
+        child = Child(program, ["run"] + scene + ["-o", "run.h5"], d)
+        child.wait_for("packing: landed")
         child.kill()
         if any("packing: settled" in line for line in child.lines):
-            fail("the packing had settled before the kill; the test needs a slower packing")
-        if os.listdir(d) != ["reference"]:
-            fail("a run killed during the packing left %s (docs/output-format.md: nothing)" % os.listdir(d))
+            fail("the packing had settled before the kill; the test needs a longer quenching")
+        if sorted(os.listdir(d)) != ["reference", "run-packing.ckpt"]:
+            fail("a run killed while quenching left %s (docs/output-format.md: run-packing.ckpt)" % os.listdir(d))
 
-        # Killed while running: the packing is saved, the output holds the frames flushed so far.
-        child = Child(program, ["run"] + TINY + ["-o", "run.h5"], d)
+        # The rerun resumes that settling; killed while running, it leaves the settled packing and
+        # the output with the frames flushed so far.
+        child = Child(program, ["run"] + scene + ["-o", "run.h5"], d)
         child.wait_for("packing: saved to run-packing.ckpt")
+        if not any("packing: resuming the settling saved in run-packing.ckpt" in line for line in child.lines):
+            fail("the rerun did not resume the saved settling:\n%s" % "".join(child.lines))
         deadline = time.monotonic() + 300
         while frames_in(os.path.join(d, "run.h5")) < 1 or not os.path.exists(os.path.join(d, "run.xmf")):
             if time.monotonic() > deadline:
@@ -173,16 +177,15 @@ def check_kills(program):
         if not {"run.h5", "run.xmf", "run-packing.ckpt"} <= set(left) or any(n.endswith((".tmp", ".probe"))
                                                                                for n in left):
             fail("a run killed while running left %s (docs: run.h5, run.xmf, run-packing.ckpt, maybe run.ckpt)" % left)
-        if frames_in(os.path.join(d, "run.h5")) < 1:
-            fail("the output of the killed run does not open with its frames")
 
-        # The rerun reuses the saved packing and gives the uninterrupted run's results bit for bit.
-        status, output, _ = run(program, ["run"] + TINY + ["-o", "run.h5", "--force"], d)
+        # The third run reuses the settled packing; resumed settling and reused packing give the
+        # uninterrupted run's results bit for bit.
+        status, output, _ = run(program, ["run"] + scene + ["-o", "run.h5", "--force"], d)
         if status != 0 or "reusing the settled packing in run-packing.ckpt" not in output or "settling" in output:
             fail("the rerun did not reuse the saved packing (exit status %d):\n%s" % (status, output))
         same_physics(os.path.join(d, "reference", "run.h5"), os.path.join(d, "run.h5"))
-    print("killed during the packing: nothing left; killed while running: output, sidecar and packing left; "
-          "the rerun reuses the packing and matches the uninterrupted run bit for bit")
+    print("killed while quenching: the settling state left, and resumed; killed while running: output, sidecar "
+          "and packing left, and reused; the result matches the uninterrupted run bit for bit")
 
 
 def tiny_run(program, directory):

@@ -90,15 +90,33 @@ PlacedGrains load_packing(const std::string& path, const Scene& scene) {
   return placed_grains(c.position_m, c.diameter_m);
 }
 
-PlacedGrains settle_packing(const Scene& scene) {
+/// Wall time between saves of a settling in progress (each costs a checkpoint write).
+constexpr double settling_save_interval_s = 10.0;
+
+/// Settles the packing, saving the state at the start of a quench to `packing_path` (the first
+/// quench, then at most every settling_save_interval_s), so that a run killed while settling
+/// continues from there (`quenching_from`, that file's state) when run again.
+PlacedGrains settle_packing(const Scene& scene, const std::string& packing_path,
+                            const SimulationSnapshot* quenching_from) {
   std::fprintf(stderr, "packing: settling %lld grains against the top wall (gas off, gravity reversed)\n",
                static_cast<long long>(resolved_grain_count(scene)));
-  Progress progress(stderr, 0.0, scene.packing.max_time_s);
-  const PackingResult packing = make_packing<Space>(scene, [&](const StepReport& r, double energy_mgd) {
+  Progress progress(stderr, quenching_from ? quenching_from->time_s : 0.0, scene.packing.max_time_s);
+  std::optional<Kokkos::Timer> since_saved;
+  const auto save_settling = [&](const Simulation<Space>& settling) {
+    if (since_saved && since_saved->seconds() < settling_save_interval_s) return;
+    write_checkpoint(packing_path, checkpoint_of(settling.snapshot(), NodeGrid{}, scene));
+    if (!since_saved)
+      std::fprintf(stderr,
+                   "packing: landed at t = %.4f s; quenching, the state saved to %s (a killed run resumes from it)\n",
+                   settling.time_s(), packing_path.c_str());
+    since_saved.emplace();
+  };
+  const auto show = [&](const StepReport& r, double energy_mgd) {
     char extra[64];
     std::snprintf(extra, sizeof extra, "E = %.2e m g d per grain", energy_mgd);
     progress.update({r.step, r.time_s, r.dt_s, resolved_grain_count(scene), r.contacts.iterations, 0, extra});
-  });
+  };
+  const PackingResult packing = make_packing<Space>(scene, show, save_settling, quenching_from);
   progress.finish();
   std::fprintf(stderr, "packing: %s after %.4f s simulated (%ld steps, %.1f s wall), E = %.2e m g d per grain\n",
                packing.settled ? "settled" : "NOT settled (packing.max_time_s reached), using it as it is",
@@ -106,14 +124,15 @@ PlacedGrains settle_packing(const Scene& scene) {
   return packing.grains;
 }
 
-/// A packing saved by an earlier run of a scene that settles the same packing (same seed, cell,
-/// grains, contacts, time step and packing keys), so it can be used instead of settling anew:
-/// settling is deterministic, so the run is the same bit for bit. None if there is no such file.
-std::optional<PlacedGrains> saved_packing_of(const std::string& path, const Scene& scene) {
+/// A packing file saved by an earlier run of a scene that settles the same packing (same seed,
+/// cell, grains, contacts, time step and packing keys): the settled packing (step 0: grains at
+/// rest), or a settling cut short at the start of a quench (step > 0). Settling is deterministic,
+/// so using it instead of settling anew changes nothing, bit for bit. None if there is no such file.
+std::optional<CheckpointState> saved_packing_of(const std::string& path, const Scene& scene) {
   if (!fs::exists(path)) return std::nullopt;
-  const CheckpointState c = read_checkpoint(path);
+  CheckpointState c = read_checkpoint(path);
   if (packing_toml(parse_scene(c.scene_toml, path)) != packing_toml(scene)) return std::nullopt;
-  return placed_grains(c.position_m, c.diameter_m);
+  return c;
 }
 
 void save_packing(const std::string& path, const Scene& scene, const PlacedGrains& g) {
@@ -293,15 +312,23 @@ Scene resolve_scene(const RunOptions& o, std::optional<CheckpointState>& restart
 }
 
 /// The packing a run starts from: --packing's, else the one saved by an earlier run of this
-/// scene, else settled now and saved at once (so that a run killed later keeps it).
+/// scene, else settled now (continuing a settling an earlier run saved, if any) and saved at
+/// once (so that a run killed later keeps it).
 PlacedGrains packing_for(const RunOptions& options, const Scene& scene, const std::string& packing_path) {
   if (!options.packing_path.empty()) return load_packing(options.packing_path, scene);
-  if (auto saved = saved_packing_of(packing_path, scene)) {
+  const std::optional<CheckpointState> saved = saved_packing_of(packing_path, scene);
+  if (saved && saved->step == 0) {
     std::fprintf(stderr, "packing: reusing the settled packing in %s, saved by an earlier run of this scene\n",
                  packing_path.c_str());
-    return *std::move(saved);
+    return placed_grains(saved->position_m, saved->diameter_m);
   }
-  const PlacedGrains packing = settle_packing(scene);
+  std::optional<SimulationSnapshot> quenching_from;
+  if (saved) {
+    std::fprintf(stderr, "packing: resuming the settling saved in %s by an earlier run at t = %.4f s\n",
+                 packing_path.c_str(), saved->time_s);
+    quenching_from = snapshot_of(*saved);
+  }
+  const PlacedGrains packing = settle_packing(scene, packing_path, quenching_from ? &*quenching_from : nullptr);
   save_packing(packing_path, scene, packing);
   return packing;
 }

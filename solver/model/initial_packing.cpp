@@ -36,15 +36,17 @@ SimulationPhysics settling_physics(const Scene& scene) {
 }  // namespace
 
 template <class ExecSpace>
-PackingResult make_packing(const Scene& scene, const PackingProgress& progress) {
-  std::mt19937_64 rng(scene.grains.seed);
-  const PlacedGrains loose = place_grains_on_lattice(placement_request(scene), rng);
-
+PackingResult make_packing(const Scene& scene, const PackingProgress& progress,
+                           const QuenchStart<ExecSpace>& quench_start, const SimulationSnapshot* quenching_from) {
   const double g = std::hypot(scene.gravity.x_m_s2, scene.gravity.y_m_s2);
   const double mean_mass_kg = scene.grains.density_kg_m3 * sphere_volume_m3(scene.grains.diameter_m);
-  const double energy_unit_J = mean_mass_kg * g * scene.grains.diameter_m * double(loose.diameter_m.size());
+  const double energy_unit_J = mean_mass_kg * g * scene.grains.diameter_m * double(resolved_grain_count(scene));
 
-  Simulation<ExecSpace> sim(scene, settling_physics(scene), loose);
+  std::mt19937_64 rng(scene.grains.seed);
+  Simulation<ExecSpace> sim = quenching_from
+                                  ? Simulation<ExecSpace>(scene, settling_physics(scene), *quenching_from)
+                                  : Simulation<ExecSpace>(scene, settling_physics(scene),
+                                                          place_grains_on_lattice(placement_request(scene), rng));
   PackingResult result;
   const auto energy_mgd = [&] { return sim.kinetic_energy_J() / energy_unit_J; };
   StepReport last_step;
@@ -54,7 +56,7 @@ PackingResult make_packing(const Scene& scene, const PackingProgress& progress) 
   // Fall: until the grains have landed, i.e. their energy, having risen, drops below a tenth of
   // its peak.
   double peak = 0.0;
-  while (sim.time_s() < scene.packing.max_time_s) {
+  while (!quenching_from && sim.time_s() < scene.packing.max_time_s) {
     run_interval();
     const double e = energy_mgd();
     result.final_energy_mgd = e;
@@ -64,7 +66,9 @@ PackingResult make_packing(const Scene& scene, const PackingProgress& progress) 
   }
   // Quench: stop every grain, let gravity act for a few steps, and measure what it sets moving.
   // A packing at rest gains (almost) nothing; a grain still free to fall gains ½ m (g n Δt)².
+  // Each quench starts from a state that needs nothing but the simulation's snapshot.
   while (sim.time_s() < scene.packing.max_time_s) {
+    if (quench_start) quench_start(sim);
     sim.stop_grains();
     run_interval();
     result.final_energy_mgd = energy_mgd();
@@ -81,7 +85,9 @@ PackingResult make_packing(const Scene& scene, const PackingProgress& progress) 
   return result;
 }
 
-#define GRT_INSTANTIATE(Space) template PackingResult make_packing<Space>(const Scene&, const PackingProgress&);
+#define GRT_INSTANTIATE(Space)                                                                                \
+  template PackingResult make_packing<Space>(const Scene&, const PackingProgress&, const QuenchStart<Space>&, \
+                                             const SimulationSnapshot*);
 GRT_FOR_EACH_EXECUTION_SPACE(GRT_INSTANTIATE)
 #undef GRT_INSTANTIATE
 

@@ -28,8 +28,17 @@ struct PackingResult {
 /// kinetic energy per grain in m̄ g d̄.
 using PackingProgress = std::function<void(const StepReport& last_step, double energy_mgd)>;
 
-/// Places and settles the grains of `scene` (seeded by grains.seed: reproducible).
+/// Called at the start of every quench with the settling simulation: its snapshot() is a state
+/// that make_packing can continue from (`quenching_from`), e.g. after the run was killed.
 template <class ExecSpace>
-PackingResult make_packing(const Scene& scene, const PackingProgress& progress = {});
+using QuenchStart = std::function<void(const Simulation<ExecSpace>& settling)>;
+
+/// Places and settles the grains of `scene` (seeded by grains.seed: reproducible). With
+/// `quenching_from`, a snapshot that `quench_start` was given, it continues from there, with
+/// the same result bit for bit as a settling that was not interrupted.
+template <class ExecSpace>
+PackingResult make_packing(const Scene& scene, const PackingProgress& progress = {},
+                           const QuenchStart<ExecSpace>& quench_start = {},
+                           const SimulationSnapshot* quenching_from = nullptr);
 
 }  // namespace grt
