@@ -86,7 +86,7 @@ def check_paths(program):
         os.rmdir(os.path.join(d, "out.ckpt"))
         slowest = max(slowest, expect_early_failure(program, ["run", "-o", "out.h5", "--save-packing",
                                                               "/nonexistent-dir/p.ckpt"], d, "/nonexistent-dir/p.ckpt"))
-        for existing in ("out.h5", "out.xmf", "out.ckpt"):
+        for existing in ("out.h5", "out.xmf", "out.ckpt", "out-packing.ckpt"):
             path = os.path.join(d, existing)
             open(path, "w").write("the user's file")
             slowest = max(slowest, expect_early_failure(program, ["run", "-o", "out.h5"], d, existing))

@@ -127,12 +127,19 @@ PlacedGrains settle_packing(const Scene& scene, const std::string& packing_path,
 /// A packing file saved by an earlier run of a scene that settles the same packing (same seed,
 /// cell, grains, contacts, time step and packing keys): the settled packing (step 0: grains at
 /// rest), or a settling cut short at the start of a quench (step > 0). Settling is deterministic,
-/// so using it instead of settling anew changes nothing, bit for bit. None if there is no such file.
+/// so using it instead of settling anew changes nothing, bit for bit. None if there is no such
+/// file, or it is no checkpoint of such a scene (it is then replaced, with --force only).
 std::optional<CheckpointState> saved_packing_of(const std::string& path, const Scene& scene) {
   if (!fs::exists(path)) return std::nullopt;
-  CheckpointState c = read_checkpoint(path);
-  if (packing_toml(parse_scene(c.scene_toml, path)) != packing_toml(scene)) return std::nullopt;
-  return c;
+  try {
+    CheckpointState c = read_checkpoint(path);
+    if (packing_toml(parse_scene(c.scene_toml, path)) == packing_toml(scene)) return c;
+  } catch (const FileError&) {
+    // Not a checkpoint: not reusable, like a packing of another scene.
+  } catch (const SceneError&) {
+    // A checkpoint whose scene this program does not read: the same.
+  }
+  return std::nullopt;
 }
 
 void save_packing(const std::string& path, const Scene& scene, const PlacedGrains& g) {
@@ -334,16 +341,15 @@ PlacedGrains packing_for(const RunOptions& options, const Scene& scene, const st
 }
 
 /// Every file the run will write, checked before any work (the packing takes minutes): each
-/// must be creatable and, without --force, must not exist. The packing file beside the output
-/// is exempt from the latter when it is reused.
+/// must be creatable and, without --force, must not exist. The packing file is exempt from the
+/// latter when it is reused.
 void check_paths(const RunOptions& options, const Scene& scene, const std::string& output_path,
                  const std::string& packing_path) {
   check_can_create(output_path, options.force);
   check_can_create(xdmf_path_for(output_path), options.force);
   check_can_create(checkpoint_path_for(output_path), options.force);
   if (packing_path.empty()) return;
-  const bool reusable = options.save_packing_path.empty() && saved_packing_of(packing_path, scene).has_value();
-  check_can_create(packing_path, options.force || reusable);
+  check_can_create(packing_path, options.force || saved_packing_of(packing_path, scene).has_value());
 }
 
 }  // namespace
