@@ -17,6 +17,7 @@
 #include "solver/io/file_io.hpp"
 #include "solver/io/output_file.hpp"
 #include "solver/io/snapshot_checks.hpp"
+#include "solver/io/xdmf.hpp"
 #include "solver/model/device_info.hpp"
 #include "solver/model/frame_sampler.hpp"
 #include "solver/model/initial_packing.hpp"
@@ -59,8 +60,22 @@ std::string checkpoint_path_for(const std::string& output_path) {
   return fs::path(output_path).replace_extension(".ckpt").string();
 }
 
-void refuse_to_overwrite(const std::string& path, bool force) {
-  if (!force && fs::exists(path)) throw FileError(path + ": exists; use --force to overwrite it (nothing was changed)");
+/// Where a run that settles its packing keeps it when --save-packing names no file: beside the
+/// output, so that a rerun of the same output (after a kill, a failure, or with --force) reuses it.
+std::string packing_path_for(const std::string& output_path) {
+  return (fs::path(output_path).parent_path() / (stem_of(output_path) + "-packing.ckpt")).string();
+}
+
+/// The scene as far as the packing depends on it: the keys that settling does not read (the gas,
+/// the pressure solver, output, analysis, the end time) are set to their defaults.
+std::string packing_toml(Scene scene) {
+  const Scene defaults;
+  scene.gas = defaults.gas;
+  scene.pressure = defaults.pressure;
+  scene.output = defaults.output;
+  scene.analysis = defaults.analysis;
+  scene.time.end_s = defaults.time.end_s;
+  return to_toml(scene);
 }
 
 /// A packing file is a checkpoint at t = 0 of grains at rest. It must fit the scene it is used in.
@@ -77,15 +92,33 @@ PlacedGrains load_packing(const std::string& path, const Scene& scene) {
   return placed_grains(c.position_m, c.diameter_m);
 }
 
-PlacedGrains settle_packing(const Scene& scene) {
+/// Wall time between saves of a settling in progress (each costs a checkpoint write).
+constexpr double settling_save_interval_s = 10.0;
+
+/// Settles the packing, saving the state at the start of a quench to `packing_path` (the first
+/// quench, then at most every settling_save_interval_s), so that a run killed while settling
+/// continues from there (`quenching_from`, that file's state) when run again.
+PlacedGrains settle_packing(const Scene& scene, const std::string& packing_path,
+                            const SimulationSnapshot* quenching_from) {
   std::fprintf(stderr, "packing: settling %lld grains against the top wall (gas off, gravity reversed)\n",
                static_cast<long long>(resolved_grain_count(scene)));
-  Progress progress(stderr, 0.0, scene.packing.max_time_s);
-  const PackingResult packing = make_packing<Space>(scene, [&](const StepReport& r, double energy_mgd) {
+  Progress progress(stderr, quenching_from ? quenching_from->time_s : 0.0, scene.packing.max_time_s);
+  std::optional<Kokkos::Timer> since_saved;
+  const auto save_settling = [&](const Simulation<Space>& settling) {
+    if (since_saved && since_saved->seconds() < settling_save_interval_s) return;
+    write_checkpoint(packing_path, checkpoint_of(settling.snapshot(), NodeGrid{}, scene));
+    if (!since_saved)
+      std::fprintf(stderr,
+                   "packing: landed at t = %.4f s; quenching, the state saved to %s (a killed run resumes from it)\n",
+                   settling.time_s(), packing_path.c_str());
+    since_saved.emplace();
+  };
+  const auto show = [&](const StepReport& r, double energy_mgd) {
     char extra[64];
     std::snprintf(extra, sizeof extra, "E = %.2e m g d per grain", energy_mgd);
     progress.update({r.step, r.time_s, r.dt_s, resolved_grain_count(scene), r.contacts.iterations, 0, extra});
-  });
+  };
+  const PackingResult packing = make_packing<Space>(scene, show, save_settling, quenching_from);
   progress.finish();
   std::fprintf(stderr, "packing: %s after %.4f s simulated (%ld steps, %.1f s wall), E = %.2e m g d per grain\n",
                packing.settled ? "settled" : "NOT settled (packing.max_time_s reached), using it as it is",
@@ -93,8 +126,25 @@ PlacedGrains settle_packing(const Scene& scene) {
   return packing.grains;
 }
 
-void save_packing(const std::string& path, const Scene& scene, const PlacedGrains& g, bool force) {
-  refuse_to_overwrite(path, force);
+/// A packing file saved by an earlier run of a scene that settles the same packing (same seed,
+/// cell, grains, contacts, time step and packing keys): the settled packing (step 0: grains at
+/// rest), or a settling cut short at the start of a quench (step > 0). Settling is deterministic,
+/// so using it instead of settling anew changes nothing, bit for bit. None if there is no such
+/// file, or it is no checkpoint of such a scene (it is then replaced, with --force only).
+std::optional<CheckpointState> saved_packing_of(const std::string& path, const Scene& scene) {
+  if (!fs::exists(path)) return std::nullopt;
+  try {
+    CheckpointState c = read_checkpoint(path);
+    if (packing_toml(parse_scene(c.scene_toml, path)) == packing_toml(scene)) return c;
+  } catch (const FileError&) {
+    // Not a checkpoint: not reusable, like a packing of another scene.
+  } catch (const SceneError&) {
+    // A checkpoint whose scene this program does not read: the same.
+  }
+  return std::nullopt;
+}
+
+void save_packing(const std::string& path, const Scene& scene, const PlacedGrains& g) {
   GrainRows rows = grain_rows(g);
   SimulationSnapshot at_rest;  // t = 0, no contacts, no gas fields
   at_rest.velocity_mps.assign(rows.position_m.size(), Real(0));
@@ -120,7 +170,6 @@ class Run {
         frames_(scene.output.frame_interval_s, sim_->time_s()),
         checkpoints_(scene.output.checkpoint_interval_s, sim_->time_s()),
         analysis_cadence_(scene.analysis.enabled ? scene.analysis.interval_s : 0.0, sim_->time_s()) {
-    refuse_to_overwrite(checkpoint_path_, force);
     const auto diameters = sim_->snapshot().diameter_m;
     OutputSetup setup;
     setup.run = RunMetadata::for_build(build::collect_info(), scene.grains.seed, to_toml(scene));
@@ -174,10 +223,23 @@ class Run {
     stats.pressure_residual = r.pressure.relative_residual;
     stats.max_overlap_m = r.max_overlap_m;
     if (const auto* gas = sim_->gas()) stats.gas_content_Pa_m2 = gas->gas_content();
+    stats.phase_wall_time_s = step_phase_seconds();
     output_->append_step_stats(stats);
     if (frames_.due(r.time_s)) write_frame();
     if (analysis_cadence_.due(r.time_s)) analyze();
     if (checkpoints_.due(r.time_s)) write_checkpoint_now();
+  }
+
+  /// Each phase's wall time in the last step: the growth of the timer's running totals.
+  std::vector<double> step_phase_seconds() {
+    const auto& phases = sim_->timer().phases();
+    std::vector<double> seconds(phases.size());
+    phase_totals_s_.resize(phases.size(), 0.0);
+    for (std::size_t k = 0; k < phases.size(); ++k) {
+      seconds[k] = phases[k].seconds - phase_totals_s_[k];
+      phase_totals_s_[k] = phases[k].seconds;
+    }
+    return seconds;
   }
 
   void write_frame() {
@@ -245,6 +307,7 @@ class Run {
   std::optional<FrameAnalyzer> analyzer_;
   PhaseTimer io_{{"output", "analysis", "checkpoint"}};
   std::string mean_k_text_;
+  std::vector<double> phase_totals_s_;  ///< the timer's totals after the last recorded step
   long first_step_ = sim_->step();
   long last_frame_step_ = -1;  ///< step of the last frame written; none yet
 };
@@ -259,6 +322,40 @@ Scene resolve_scene(const RunOptions& o, std::optional<CheckpointState>& restart
   return o.scene_path.empty() ? default_scene(o.overrides) : parse_scene_file(o.scene_path, o.overrides);
 }
 
+/// The packing a run starts from: --packing's, else the one saved by an earlier run of this
+/// scene, else settled now (continuing a settling an earlier run saved, if any) and saved at
+/// once (so that a run killed later keeps it).
+PlacedGrains packing_for(const RunOptions& options, const Scene& scene, const std::string& packing_path) {
+  if (!options.packing_path.empty()) return load_packing(options.packing_path, scene);
+  const std::optional<CheckpointState> saved = saved_packing_of(packing_path, scene);
+  if (saved && saved->step == 0) {
+    std::fprintf(stderr, "packing: reusing the settled packing in %s, saved by an earlier run of this scene\n",
+                 packing_path.c_str());
+    return placed_grains(saved->position_m, saved->diameter_m);
+  }
+  std::optional<SimulationSnapshot> quenching_from;
+  if (saved) {
+    std::fprintf(stderr, "packing: resuming the settling saved in %s by an earlier run at t = %.4f s\n",
+                 packing_path.c_str(), saved->time_s);
+    quenching_from = snapshot_of(*saved);
+  }
+  const PlacedGrains packing = settle_packing(scene, packing_path, quenching_from ? &*quenching_from : nullptr);
+  save_packing(packing_path, scene, packing);
+  return packing;
+}
+
+/// Every file the run will write, checked before any work (the packing takes minutes): each
+/// must be creatable and, without --force, must not exist. The packing file is exempt from the
+/// latter when it is reused.
+void check_paths(const RunOptions& options, const Scene& scene, const std::string& output_path,
+                 const std::string& packing_path) {
+  check_can_create(output_path, options.force);
+  check_can_create(xdmf_path_for(output_path), options.force);
+  check_can_create(checkpoint_path_for(output_path), options.force);
+  if (packing_path.empty()) return;
+  check_can_create(packing_path, options.force || saved_packing_of(packing_path, scene).has_value());
+}
+
 }  // namespace
 
 int run_command(const RunOptions& options) {
@@ -266,7 +363,11 @@ int run_command(const RunOptions& options) {
     std::optional<CheckpointState> restart;
     const Scene scene = resolve_scene(options, restart);
     const std::string output_path = options.output_path.empty() ? default_output_path(options) : options.output_path;
-    refuse_to_overwrite(output_path, options.force);
+    const bool settles = !restart && options.packing_path.empty();
+    const std::string packing_path = !settles                             ? std::string()
+                                     : !options.save_packing_path.empty() ? options.save_packing_path
+                                                                          : packing_path_for(output_path);
+    check_paths(options, scene, output_path, packing_path);
     std::printf("# grt-kokkos %s: resolved scene\n%s\n", build::version, to_toml(scene).c_str());
     std::fflush(stdout);
 
@@ -277,10 +378,7 @@ int run_command(const RunOptions& options) {
                    static_cast<long long>(restart->step), restart->time_s);
       simulation = std::make_unique<Simulation<Space>>(scene, physics, snapshot_of(*restart));
     } else {
-      const PlacedGrains packing =
-          options.packing_path.empty() ? settle_packing(scene) : load_packing(options.packing_path, scene);
-      if (!options.save_packing_path.empty()) save_packing(options.save_packing_path, scene, packing, options.force);
-      simulation = std::make_unique<Simulation<Space>>(scene, physics, packing);
+      simulation = std::make_unique<Simulation<Space>>(scene, physics, packing_for(options, scene, packing_path));
     }
     Run run(scene, std::move(simulation), output_path, options.force);
     return run.execute();
