@@ -166,18 +166,18 @@ KOKKOS_INLINE_FUNCTION double transpose_gather(const Transfer& t, int J, int I, 
       for (int i = i0; i <= i1; ++i) row_sum += wx[i - i0] * value(j, i);
       sum += wy[j - j0] * row_sum;
     }
-    return sum;
-  }
-  for (int j = j0; j <= j1; ++j) {
-    const int row = rows[j - j0];
-    for (int i = i0; i <= i1; ++i) {
-      const int column = columns[i - i0];
-      double w = 0.0;
-      if ((row & 1) && (column & 1)) w += t.weight(j, i, 0);
-      if ((row & 1) && (column & 2)) w += t.weight(j, i, 1);
-      if ((row & 2) && (column & 1)) w += t.weight(j, i, 2);
-      if ((row & 2) && (column & 2)) w += t.weight(j, i, 3);
-      sum += w * value(j, i);
+  } else {
+    for (int j = j0; j <= j1; ++j) {
+      const int row = rows[j - j0];
+      for (int i = i0; i <= i1; ++i) {
+        const int column = columns[i - i0];
+        double w = 0.0;
+        if ((row & 1) && (column & 1)) w += t.weight(j, i, 0);
+        if ((row & 1) && (column & 2)) w += t.weight(j, i, 1);
+        if ((row & 2) && (column & 1)) w += t.weight(j, i, 2);
+        if ((row & 2) && (column & 2)) w += t.weight(j, i, 3);
+        sum += w * value(j, i);
+      }
     }
   }
   return sum;
