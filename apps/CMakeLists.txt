@@ -1,14 +1,21 @@
-# The command-line program. Its host-only part (command line, analyze, progress, signals,
-# start-up) never goes through nvcc; the device part (run, info, Kokkos itself) links the model
-# privately, so that its Kokkos usage does not reach main.cpp.
+# The command-line program. The executable is host-only (command line, analyze, progress,
+# signals, start-up) and links no Kokkos; run and info load the device module,
+# grt-kokkos-device.so beside it (apps/grt-kokkos/device_session.hpp), which starts Kokkos. A CUDA
+# build without a GPU driver thus still runs --help, --version, analyze and info.
 find_package(CLI11 REQUIRED)
 grt_add_layer(grt_app_host FOLDER apps/grt-kokkos HOST_ONLY
-  SOURCES grt-kokkos/analyze_command.cpp grt-kokkos/interrupt.cpp grt-kokkos/progress.cpp grt-kokkos/runtime.cpp
-  USES grt_scene grt_analysis grt_io)
+  SOURCES grt-kokkos/analyze_command.cpp grt-kokkos/device_module.cpp grt-kokkos/interrupt.cpp
+          grt-kokkos/progress.cpp grt-kokkos/runtime.cpp
+  USES grt_scene grt_analysis grt_io
+  PRIVATE_LIBS ${CMAKE_DL_LIBS})
 grt_add_layer(grt_app_device FOLDER apps/grt-kokkos
-  SOURCES grt-kokkos/device_session.cpp grt-kokkos/run_command.cpp
+  SOURCES grt-kokkos/run_command.cpp
   USES grt_app_host
   PRIVATE_USES grt_model)
+add_library(grt-kokkos-device MODULE grt-kokkos/device_session.cpp)
+target_link_libraries(grt-kokkos-device PRIVATE grt_app_device grt_model)
+set_target_properties(grt-kokkos-device PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 add_executable(grt-kokkos grt-kokkos/main.cpp)
-target_link_libraries(grt-kokkos PRIVATE grt_app_host grt_app_device CLI11::CLI11)
+target_link_libraries(grt-kokkos PRIVATE grt_app_host CLI11::CLI11)
+add_dependencies(grt-kokkos grt-kokkos-device)
 set_target_properties(grt-kokkos PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")

@@ -13,6 +13,9 @@ target_compile_definitions(grt_options INTERFACE GRT_PRECISION_$<UPPER_CASE:${GR
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(grt_options INTERFACE
     $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra>
+    # The layers are position-independent (cmake/GrtLayers.cmake); this keeps GCC inlining
+    # their functions within a file as it does in an executable.
+    -fno-semantic-interposition
     $<$<BOOL:${GRT_WARNINGS_AS_ERRORS}>:-Werror>)
 endif()
 

@@ -22,6 +22,8 @@ function(grt_add_layer target)
     set(scope INTERFACE)
   else()
     add_library(${target} STATIC ${L_SOURCES})
+    # Position-independent: the layers are also linked into the device module (apps/).
+    set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
     set(scope PUBLIC)
     target_link_libraries(${target} PRIVATE ${L_PRIVATE_USES} ${L_PRIVATE_LIBS})
     add_dependencies(${target} grt_layer_check)

@@ -42,3 +42,10 @@ target_compile_definitions(test_output PRIVATE GRT_TEST_PYTHON="${GRT_TEST_PYTHO
                                                GRT_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 grt_add_test(test_physics test_physics_checks.cpp)
 grt_add_test(test_stability test_stability.cpp)
+
+# The command line on a machine without a usable device: which commands start Kokkos.
+foreach(case kokkos_fails help_version_analyze info_without_device run_without_device)
+  add_test(NAME cli.${case} COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli_without_device.sh" ${case}
+                                    $<TARGET_FILE:grt-kokkos>)
+  set_tests_properties(cli.${case} PROPERTIES ENVIRONMENT "${GRT_TEST_ENVIRONMENT}")
+endforeach()

@@ -1,27 +1,65 @@
+// The device module (device_session.hpp): Kokkos is started here and only here.
+
 #include "apps/grt-kokkos/device_session.hpp"
 
 #include <Kokkos_Core.hpp>
+
+#include <cstdio>
+#include <exception>
+#include <optional>
 
 #include "apps/grt-kokkos/runtime.hpp"
 #include "solver/model/device_info.hpp"
 
 namespace grt {
+namespace {
 
-struct DeviceSession::Guard {
-  std::vector<std::string> arguments;
-  Argv argv;
-  Kokkos::ScopeGuard kokkos;
-  explicit Guard(std::vector<std::string> args)
-      : arguments(std::move(args)), argv(arguments), kokkos(argv.argc(), argv.argv()) {}
+/// Kokkos initialised for the object's lifetime; throws what Kokkos throws if it cannot start
+/// (no usable GPU, say).
+class DeviceSession {
+ public:
+  explicit DeviceSession(std::vector<std::string> kokkos_arguments)
+      : arguments_(std::move(kokkos_arguments)), argv_(arguments_), kokkos_(argv_.argc(), argv_.argv()) {}
+
+ private:
+  std::vector<std::string> arguments_;
+  Argv argv_;
+  Kokkos::ScopeGuard kokkos_;
 };
 
-DeviceSession::DeviceSession(std::vector<std::string> kokkos_arguments)
-    : guard_(std::make_unique<Guard>(std::move(kokkos_arguments))) {}
-
-DeviceSession::~DeviceSession() = default;
-
-std::string info_report() {
-  return build::format_info(build::collect_info());
+/// Kokkos' reason, as one line.
+std::string reason_of(const std::exception& error) {
+  std::string reason = error.what();
+  reason = reason.substr(0, reason.find('\n'));
+  return "Kokkos could not start: " + reason;
 }
 
+int run(const std::vector<std::string>& kokkos_arguments, const RunOptions& options) {
+  std::optional<DeviceSession> session;
+  try {
+    session.emplace(kokkos_arguments);
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "error: run needs a device: %s\n", reason_of(error).c_str());
+    return run_bad_input;
+  }
+  return run_command(options);
+}
+
+build::Info info(const std::vector<std::string>& kokkos_arguments) {
+  try {
+    const DeviceSession session(kokkos_arguments);
+    return build::collect_info();
+  } catch (const std::exception& error) {
+    build::Info without_device = build::build_info();
+    without_device.device_error = reason_of(error);
+    return without_device;
+  }
+}
+
+}  // namespace
 }  // namespace grt
+
+extern "C" const grt::DeviceCommands* grt_device_commands() {
+  static const grt::DeviceCommands commands{&grt::run, &grt::info};
+  return &commands;
+}

@@ -1,28 +1,28 @@
 #pragma once
-// Kokkos for the commands that need a device. This header is plain C++, so the host-only
-// command line (main.cpp) can start Kokkos without being compiled by nvcc.
+// The commands that need a device, `run` and `info`, as the host-only front end (main.cpp) calls
+// them. They are built into a module, grt-kokkos-device.so beside the executable, that the front
+// end loads only for these commands (device_module.hpp): the executable links neither Kokkos nor
+// a GPU driver, so --help, --version and analyze work on a machine without a usable device.
+// Plain C++: the front end is not compiled by nvcc.
 
-#include <memory>
 #include <string>
 #include <vector>
 
+#include "apps/grt-kokkos/run_command.hpp"
+#include "solver/io/build_info.hpp"
+
 namespace grt {
 
-/// Kokkos initialised for the object's lifetime with `kokkos_arguments` (argv[0] first, then
-/// the --kokkos-... options); finalised when it is destroyed. One per process.
-class DeviceSession {
- public:
-  explicit DeviceSession(std::vector<std::string> kokkos_arguments);
-  ~DeviceSession();
-  DeviceSession(const DeviceSession&) = delete;
-  DeviceSession& operator=(const DeviceSession&) = delete;
-
- private:
-  struct Guard;
-  std::unique_ptr<Guard> guard_;
+/// The module's entry points. `kokkos_arguments`: argv[0], then the --kokkos-... options; each
+/// call starts Kokkos with them and finalises it before it returns. One call per process.
+struct DeviceCommands {
+  /// `grt-kokkos run`; if Kokkos cannot start, one line on stderr and run_bad_input.
+  int (*run)(const std::vector<std::string>& kokkos_arguments, const RunOptions& options);
+  /// The build's report with the device part, or with device_error if Kokkos cannot start.
+  build::Info (*info)(const std::vector<std::string>& kokkos_arguments);
 };
 
-/// `grt-kokkos info`: version, revision, Kokkos, backends, threads, precision (Kokkos started).
-std::string info_report();
-
 }  // namespace grt
+
+/// The module's one exported symbol.
+extern "C" const grt::DeviceCommands* grt_device_commands();

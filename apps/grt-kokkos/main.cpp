@@ -1,11 +1,12 @@
 // grt-kokkos: the command-line program. Kokkos' own options (--kokkos-...) pass through to
-// Kokkos; everything else is parsed here.
+// Kokkos; everything else is parsed here. Host-only: Kokkos is started by the device module,
+// and only for the commands that need it (run, info; device_module.hpp).
 
 #include <CLI/CLI.hpp>
 #include <iostream>
 
 #include "apps/grt-kokkos/analyze_command.hpp"
-#include "apps/grt-kokkos/device_session.hpp"
+#include "apps/grt-kokkos/device_module.hpp"
 #include "apps/grt-kokkos/run_command.hpp"
 #include "apps/grt-kokkos/runtime.hpp"
 #include "solver/io/build_info.hpp"
@@ -49,7 +50,6 @@ int main(int argc, char* argv[]) {
   grt::ensure_openmp_thread_binding(argc, argv);
   auto args = grt::split_kokkos_arguments(argc, argv);
   grt::Argv program_argv(args.program);
-  grt::DeviceSession device(args.kokkos);
 
   CLI::App app{"grt-kokkos: granular Rayleigh-Taylor instability simulator on Kokkos"};
   app.set_version_flag("--version", version_line());
@@ -70,8 +70,8 @@ int main(int argc, char* argv[]) {
 
   CLI11_PARSE(app, program_argv.argc(), program_argv.argv());
 
-  if (*info) std::cout << grt::info_report();
-  if (*run) return grt::run_command(run_options);
+  if (*info) std::cout << grt::build::format_info(grt::device_info(args.kokkos));
+  if (*run) return grt::run_on_device(args.kokkos, run_options);
   if (*analyze) {
     if (threshold_option->count() > 0) analyze_options.interface_threshold = threshold;
     return grt::analyze_command(analyze_options);

@@ -2,18 +2,32 @@
 
 #include <sstream>
 
+#include "kernels/types/precision.hpp"
+
 namespace grt::build {
+
+Info build_info() {
+  Info info;
+  info.version = version;
+  info.git_revision = git_revision;
+  info.kokkos_version = kokkos_version;
+  info.backends = kokkos_backends;
+  info.precision = precision_name;
+  return info;
+}
+
 std::string format_info(const Info& info) {
   std::ostringstream out;
   out << "grt-kokkos:        " << info.version << "\n"
       << "git revision:      " << info.git_revision << "\n"
       << "Kokkos:            " << info.kokkos_version << "\n"
-      << "backends:          ";
-  for (std::size_t i = 0; i < info.backends.size(); ++i) out << (i ? ", " : "") << info.backends[i];
-  out << "\n"
-      << "execution space:   " << info.default_execution_space << "\n"
-      << "threads:           " << info.threads << "\n"
-      << "precision:         " << info.precision << "\n";
+      << "backends:          " << info.backends << "\n";
+  if (info.device_error.empty())
+    out << "execution space:   " << info.default_execution_space << "\n"
+        << "threads:           " << info.threads << "\n";
+  else
+    out << "device:            unavailable: " << info.device_error << "\n";
+  out << "precision:         " << info.precision << "\n";
   return out.str();
 }
 

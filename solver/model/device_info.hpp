@@ -6,7 +6,7 @@
 
 namespace grt::build {
 
-/// Needs Kokkos to be initialised (for the thread count).
+/// build_info() and the default execution space with its threads; needs Kokkos to be initialised.
 Info collect_info();
 
 }  // namespace grt::build
