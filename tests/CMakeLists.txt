@@ -28,9 +28,12 @@ target_compile_definitions(test_scene PRIVATE GRT_SOURCE_DIR="${PROJECT_SOURCE_D
 grt_add_test(test_smoothing test_smoothing.cpp)
 grt_add_test(test_contacts test_contact_detection.cpp test_contact_colouring.cpp test_contact_projection.cpp)
 grt_add_test(test_pressure test_stencil.cpp test_stencil_transfer.cpp test_pressure_system.cpp test_pressure_solver.cpp)
-# The reference solutions are direct sparse solves.
+# The reference solutions are direct sparse solves (Eigen), in a host-only library: in a CUDA
+# build Eigen never passes through nvcc.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-target_link_libraries(test_pressure PRIVATE Eigen3::Eigen)
+add_library(grt_test_sparse_cholesky STATIC sparse_cholesky.cpp)
+target_link_libraries(grt_test_sparse_cholesky PRIVATE grt::options Eigen3::Eigen)
+target_link_libraries(test_pressure PRIVATE grt_test_sparse_cholesky)
 
 # Output files are also checked by an independent reader (h5py); those checks skip without it.
 set(GRT_TEST_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python 3 with numpy and h5py for the output tests")

@@ -5,15 +5,13 @@
 
 #include <gtest/gtest.h>
 
-#include <Eigen/SparseCholesky>
-#include <Eigen/SparseCore>
-
 #include <cmath>
 #include <vector>
 
 #include "backends.hpp"
 #include "pressure_fields.hpp"
 #include "solver/pressure/pressure_solver.hpp"
+#include "sparse_cholesky.hpp"
 
 namespace {
 
@@ -77,7 +75,7 @@ HostField eigen_solution(const grt::PressureSystem<typename Space::memory_space>
   int n = 0;
   for (std::size_t k = 0; k < unknown.size(); ++k)
     if (fixed.values[k] == 0.0) unknown[k] = n++;
-  std::vector<Eigen::Triplet<double>> entries;
+  std::vector<grt::test::MatrixEntry> entries;
   grt::NodeFieldDouble<Mem> probe("probe", ny, nx), column("column", ny, nx);
   for (int colour = 0; colour < 9; ++colour) {
     HostField e(nx, ny);
@@ -93,19 +91,17 @@ HostField eigen_solution(const grt::PressureSystem<typename Space::memory_space>
             const int jc = j + dj, ic = i + di;
             if (jc < 0 || jc >= ny || ic < 0 || ic >= nx || e(jc, ic) == 0.0) continue;
             const int row = unknown[std::size_t(j) * nx + i], col = unknown[std::size_t(jc) * nx + ic];
-            if (row >= 0 && col >= 0 && a(j, i) != 0.0) entries.emplace_back(row, col, a(j, i));
+            if (row >= 0 && col >= 0 && a(j, i) != 0.0) entries.push_back({row, col, a(j, i)});
           }
   }
-  Eigen::SparseMatrix<double> matrix(n, n);
-  matrix.setFromTriplets(entries.begin(), entries.end());
-  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> llt(matrix);
-  EXPECT_EQ(llt.info(), Eigen::Success);
   const auto b = grt::test::to_host(system.rhs);
-  Eigen::VectorXd rhs(n);
+  std::vector<double> rhs(n);
   for (std::size_t k = 0; k < unknown.size(); ++k)
     if (unknown[k] >= 0) rhs[unknown[k]] = b.values[k];
-  const Eigen::VectorXd x = llt.solve(rhs);
+  const std::vector<double> x = grt::test::sparse_cholesky_solve(n, entries, rhs);
+  EXPECT_EQ(x.size(), std::size_t(n)) << "the sparse Cholesky factorisation failed";
   HostField out(nx, ny);
+  if (x.size() != std::size_t(n)) return out;
   for (std::size_t k = 0; k < unknown.size(); ++k)
     if (unknown[k] >= 0) out.values[k] = x[unknown[k]];
   return out;
