@@ -68,7 +68,7 @@ record kokkos_root ok 0 "$Kokkos_ROOT"
 cd "$ROOT" || finish "no $ROOT"
 step configure cmake --preset cuda || finish "configuring the cuda preset failed (configure.log)"
 step build cmake --build --preset cuda -j "$(nproc)" || finish "building the cuda preset failed (build.log)"
-grep -c 'warning' "$OUT/build.log" >"$OUT/build-warnings.txt"
+grep -ciE 'warning[: #]' "$OUT/build.log" >"$OUT/build-warnings.txt"
 
 # --- is there a device? ---------------------------------------------------------------------------
 step info "$BIN/grt-kokkos" info
