@@ -2,7 +2,6 @@
 
 #include <dlfcn.h>
 
-#include <cstdio>
 #include <filesystem>
 
 #include "apps/grt-kokkos/device_session.hpp"
@@ -34,20 +33,13 @@ const DeviceCommands* load_device_commands(std::string& error) {
 int run_on_device(const std::vector<std::string>& kokkos_arguments, const RunOptions& options) {
   std::string error;
   const DeviceCommands* device = load_device_commands(error);
-  if (device == nullptr) {
-    std::fprintf(stderr, "error: run needs a device: %s\n", error.c_str());
-    return run_bad_input;
-  }
-  return device->run(kokkos_arguments, options);
+  return device != nullptr ? device->run(kokkos_arguments, options) : refuse_run_without_device(error);
 }
 
 build::Info device_info(const std::vector<std::string>& kokkos_arguments) {
   std::string error;
   const DeviceCommands* device = load_device_commands(error);
-  if (device != nullptr) return device->info(kokkos_arguments);
-  build::Info without_device = build::build_info();
-  without_device.device_error = error;
-  return without_device;
+  return device != nullptr ? device->info(kokkos_arguments) : build::without_device(error);
 }
 
 }  // namespace grt

@@ -4,7 +4,6 @@
 
 #include <Kokkos_Core.hpp>
 
-#include <cstdio>
 #include <exception>
 #include <optional>
 
@@ -39,8 +38,7 @@ int run(const std::vector<std::string>& kokkos_arguments, const RunOptions& opti
   try {
     session.emplace(kokkos_arguments);
   } catch (const std::exception& error) {
-    std::fprintf(stderr, "error: run needs a device: %s\n", reason_of(error).c_str());
-    return run_bad_input;
+    return refuse_run_without_device(reason_of(error));
   }
   return run_command(options);
 }
@@ -50,9 +48,7 @@ build::Info info(const std::vector<std::string>& kokkos_arguments) {
     const DeviceSession session(kokkos_arguments);
     return build::collect_info();
   } catch (const std::exception& error) {
-    build::Info without_device = build::build_info();
-    without_device.device_error = reason_of(error);
-    return without_device;
+    return build::without_device(reason_of(error));
   }
 }
 

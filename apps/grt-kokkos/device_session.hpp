@@ -5,6 +5,7 @@
 // a GPU driver, so --help, --version and analyze work on a machine without a usable device.
 // Plain C++: the front end is not compiled by nvcc.
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,13 @@ struct DeviceCommands {
   /// The build's report with the device part, or with device_error if Kokkos cannot start.
   build::Info (*info)(const std::vector<std::string>& kokkos_arguments);
 };
+
+/// What `run` does when the device cannot be started, wherever that is found out (the module does
+/// not load, or Kokkos does not start): one line on stderr, and run_bad_input.
+inline int refuse_run_without_device(const std::string& reason) {
+  std::fprintf(stderr, "error: run needs a device: %s\n", reason.c_str());
+  return run_bad_input;
+}
 
 }  // namespace grt
 

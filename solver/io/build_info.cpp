@@ -1,6 +1,7 @@
 #include "solver/io/build_info.hpp"
 
 #include <sstream>
+#include <utility>
 
 #include "kernels/types/precision.hpp"
 
@@ -13,6 +14,12 @@ Info build_info() {
   info.kokkos_version = kokkos_version;
   info.backends = kokkos_backends;
   info.precision = precision_name;
+  return info;
+}
+
+Info without_device(std::string reason) {
+  Info info = build_info();
+  info.device_error = std::move(reason);
   return info;
 }
 

@@ -25,6 +25,8 @@ struct Info {
 
 /// Everything but the device part (execution space, threads), without starting Kokkos.
 Info build_info();
+/// build_info() of a binary whose device cannot be started, with the reason.
+Info without_device(std::string reason);
 
 /// Multi-line human-readable report, one "key: value" per line; without a device, the device
 /// line says why it is unavailable.
