@@ -178,6 +178,36 @@ void reserve_entries(View& view, int n, const std::string& label) {
   if (int(view.extent(0)) < n) view = View(Kokkos::view_alloc(label, Kokkos::WithoutInitializing), n + n / 8);
 }
 
+}  // namespace detail
+
+/// Copies into `values` (grown to the contact count if needed) the entry of `previous_values`
+/// for every contact of `contacts` found by key in `previous`, and `absent` for the others:
+/// what a solve keeps from step to step (impulses, colours) follows its contact. With the same
+/// grains as before, a key is looked for among its first grain's previous contacts only;
+/// otherwise (a list restored from a file has no per-grain offsets) in the whole previous list.
+template <class ExecSpace, class Values>
+void carry_over_by_key(const Contacts<typename ExecSpace::memory_space>& previous, const Values& previous_values,
+                       const Contacts<typename ExecSpace::memory_space>& contacts, Values& values,
+                       typename Values::non_const_value_type absent, const std::string& label) {
+  detail::reserve_entries(values, contacts.count, label);
+  auto old_key = previous.key;
+  auto old_owned = previous.owned_offset;
+  auto key = contacts.key;
+  auto first = contacts.first;
+  auto out = values;
+  const int old_count = previous.count;
+  const bool same_grains = previous.owned_offset.extent(0) == contacts.owned_offset.extent(0);
+  Kokkos::parallel_for(
+      "grt::carry_over_by_key", Kokkos::RangePolicy<ExecSpace>(0, contacts.count), KOKKOS_LAMBDA(const int c) {
+        const int i = first(c);
+        const int found = same_grains ? find_key(old_key, old_owned(i), old_owned(i + 1), key(c))
+                                      : find_key(old_key, 0, old_count, key(c));
+        out(c) = found >= 0 ? previous_values(found) : absent;
+      });
+}
+
+namespace detail {
+
 template <class ExecSpace, class Mem>
 void count_contacts(const GrainGeometry<Mem>& geometry, const CellBins<Mem>& bins, const Contacts<Mem>& contacts,
                     int n) {

@@ -27,6 +27,15 @@
 //     a copy of the contacts in colour order (ColourOrderedContacts). With ω ≠ 1 this is
 //     projected SOR, which converges for ω in (0, 2) (the Delassus matrix is symmetric positive
 //     semi-definite); on dense packings ω ≈ 1.6 takes 3–4 times fewer sweeps than ω = 1.
+//     The colouring persists from step to step (contact_colouring.hpp), and so would the order
+//     of the colours, and with it the direction of the error a capped solve leaves: resting
+//     piles then creep the same way step after step. Over seven piles (StaticPile in
+//     tests/test_physics_checks.cpp, default contacts, 40 ms) the largest displacement was
+//     0.002–0.059 d̄ with the colours in a fixed order or rotated by one each step, against
+//     0.001–0.006 d̄ with a fresh colouring each step, and 0.0015–0.009 d̄ with the kept colouring
+//     swept in an order shuffled afresh for each solve (shuffled_colours, seeded with the step
+//     number), which is what the sweeps do. Sweeping back and forth (symmetric Gauss–Seidel) was
+//     worse still.
 // At the end, both recompute the velocities from the impulses by the same gather, so the output
 // velocities are a fixed function of the impulses.
 //
@@ -44,8 +53,8 @@
 // max_c max(0, −(g_c⁺ + Δt·u_c)) in metres, with the final velocities.
 //
 // Warm start: warm_start_impulses copies the previous step's impulse of every contact whose key
-// is in the previous step's contact list, 0 for new ones (binary search over the sorted keys,
-// within the first grain's previous contacts when the grains are the same).
+// is in the previous step's contact list, 0 for new ones (carry_over_by_key). The colouring of
+// the Gauss–Seidel sweeps is carried over the same way (ProjectionWorkspace::start_colour).
 //
 // Deterministic: every max is exact, every sum is a gather in a fixed order, and Gauss–Seidel's
 // updates of a grain come in colour order; no floating-point atomics.
@@ -53,7 +62,9 @@
 #include <Kokkos_Core.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "kernels/contact_colouring.hpp"
 #include "kernels/contact_detection.hpp"
@@ -72,6 +83,9 @@ struct ProjectionSettings {
   int max_iterations = 1000;             ///< sweeps at most
   double jacobi_relaxation = 0.5;        ///< ω of projected Jacobi
   double gauss_seidel_relaxation = 1.0;  ///< ω of coloured Gauss–Seidel (projected SOR if ≠ 1)
+  /// The order of the colours in this solve's Gauss–Seidel sweeps (shuffled_colours); a
+  /// simulation passes its step number (see the top of this header).
+  std::int64_t colour_order_seed = 0;
 };
 
 struct ProjectionReport {
@@ -102,6 +116,9 @@ template <class MemorySpace>
 struct ProjectionWorkspace {
   ContactColouring<MemorySpace> colouring;
   ColourOrderedContacts<MemorySpace> ordered;
+  /// The colouring's start (colour_contacts): empty to colour afresh, or a colour or −1 per
+  /// contact, e.g. the last solve's colouring.colour carried over by key to this step's contacts.
+  typename ContactColouring<MemorySpace>::IndexView start_colour;
 };
 
 KOKKOS_INLINE_FUNCTION double target_gap_m(double gap_m, double overlap_recovery) {
@@ -118,30 +135,14 @@ KOKKOS_INLINE_FUNCTION double normal_velocity_mps(const Record& contacts, const 
   return double(contacts.normal(c, 0)) * vx + double(contacts.normal(c, 1)) * vy;
 }
 
-/// Copies the impulse of every contact found by key in `previous` (with `previous_impulse`), 0
-/// for the others, into `impulse`, which grows to the contact count if needed. With the same
-/// grains as before, a key is looked for among its first grain's previous contacts only;
-/// otherwise in the whole previous list.
+/// The impulse of every contact found by key in `previous` (with `previous_impulse`), 0 for the
+/// others (carry_over_by_key), into `impulse`, which grows to the contact count if needed.
 template <class ExecSpace>
 void warm_start_impulses(const Contacts<typename ExecSpace::memory_space>& previous,
                          const ImpulseView<typename ExecSpace::memory_space>& previous_impulse,
                          const Contacts<typename ExecSpace::memory_space>& contacts,
                          ImpulseView<typename ExecSpace::memory_space>& impulse) {
-  detail::reserve_entries(impulse, contacts.count, "contact_impulse");
-  auto old_key = previous.key;
-  auto old_owned = previous.owned_offset;
-  auto key = contacts.key;
-  auto first = contacts.first;
-  auto out = impulse;
-  const int old_count = previous.count;
-  const bool same_grains = previous.owned_offset.extent(0) == contacts.owned_offset.extent(0);
-  Kokkos::parallel_for(
-      "grt::warm_start_impulses", Kokkos::RangePolicy<ExecSpace>(0, contacts.count), KOKKOS_LAMBDA(const int c) {
-        const int i = first(c);
-        const int found = same_grains ? find_key(old_key, old_owned(i), old_owned(i + 1), key(c))
-                                      : find_key(old_key, 0, old_count, key(c));
-        out(c) = found >= 0 ? previous_impulse(found) : 0.0;
-      });
+  carry_over_by_key<ExecSpace>(previous, previous_impulse, contacts, impulse, 0.0, "contact_impulse");
 }
 
 /// velocity_i = free_velocity_i + inv_mass_i Σ_{c ∋ i} ±impulse_c n_c, summed in the grain's
@@ -290,13 +291,15 @@ SweepChange gauss_seidel_colour(const ColourOrderedContacts<Mem>& contacts, int 
 }
 
 template <class ExecSpace, class Mem>
-SweepChange gauss_seidel_sweep(const ProjectionWorkspace<Mem>& workspace, const typename Grains<Mem>::Scalar& inv_mass,
+SweepChange gauss_seidel_sweep(const ProjectionWorkspace<Mem>& workspace, const std::vector<int>& colour_order,
+                               const typename Grains<Mem>::Scalar& inv_mass,
                                const typename Grains<Mem>::Vector& velocity, const ProjectionSettings& settings) {
   const auto& offset = workspace.colouring.colour_offset_host;
   SweepChange change;
-  for (int k = 0; k < workspace.colouring.colour_count; ++k)
+  for (const int k : colour_order) {
     change.include(
         gauss_seidel_colour<ExecSpace>(workspace.ordered, offset(k), offset(k + 1), inv_mass, velocity, settings));
+  }
   return change;
 }
 
@@ -330,8 +333,10 @@ ProjectionReport project_contacts(const Contacts<typename ExecSpace::memory_spac
                                   const ProjectionSettings& settings,
                                   ProjectionWorkspace<typename ExecSpace::memory_space>& workspace) {
   const bool gauss_seidel = settings.scheme == ProjectionScheme::coloured_gauss_seidel;
+  std::vector<int> colour_order;
   if (gauss_seidel) {
-    colour_contacts<ExecSpace>(contacts, workspace.colouring);
+    colour_contacts<ExecSpace>(contacts, workspace.colouring, workspace.start_colour);
+    colour_order = shuffled_colours(workspace.colouring.colour_count, settings.colour_order_seed);
     detail::colour_order<ExecSpace>(contacts, workspace.colouring, workspace.ordered, impulse_Ns, true);
   }
   apply_impulses<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns, velocity_mps);
@@ -340,9 +345,10 @@ ProjectionReport project_contacts(const Contacts<typename ExecSpace::memory_spac
   report.converged = contacts.count == 0;
   while (!report.converged && report.iterations < settings.max_iterations) {
     const detail::SweepChange change =
-        gauss_seidel ? detail::gauss_seidel_sweep<ExecSpace>(workspace, inv_mass_per_kg, velocity_mps, settings)
-                     : detail::jacobi_sweep<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns,
-                                                       velocity_mps, settings);
+        gauss_seidel
+            ? detail::gauss_seidel_sweep<ExecSpace>(workspace, colour_order, inv_mass_per_kg, velocity_mps, settings)
+            : detail::jacobi_sweep<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns, velocity_mps,
+                                              settings);
     ++report.iterations;
     report.residual_m = change.largest_correction_mps * settings.dt_s;
     report.relative_impulse_change = change.relative();

@@ -1,12 +1,13 @@
 // Contact colouring: a valid colouring (no two contacts of a colour share a grain), the
-// documented rules reproduced by a serial reference, the CSR by colour, and
-// bitwise equality between backends.
+// documented rules reproduced by a serial reference (afresh and from a carried-over start), the
+// CSR by colour, and bitwise equality between backends.
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <random>
 #include <set>
 #include <vector>
 
@@ -25,19 +26,24 @@ struct HostColouring {
   std::vector<int> colour, offset, by_colour;
 };
 
+template <class Mem>
+HostColouring host_colouring(const grt::ContactColouring<Mem>& colouring, int count) {
+  HostColouring h;
+  h.colour_count = colouring.colour_count;
+  h.rounds = colouring.rounds;
+  h.colour = grt::test::to_host_vector(colouring.colour, count);
+  h.offset = grt::test::to_host_vector(colouring.colour_offset, colouring.colour_count + 1);
+  h.by_colour = grt::test::to_host_vector(colouring.colour_contact, count);
+  return h;
+}
+
 template <class Space>
 HostColouring colour_on(const HostGrains& g, const grt::DetectionSettings& b, HostContacts& contacts) {
   const auto d = grt::test::detect<Space>(g, b);
   grt::ContactColouring<typename Space::memory_space> colouring;
   grt::colour_contacts<Space>(d.contacts, colouring);
   contacts = grt::test::to_host(d.contacts);
-  HostColouring h;
-  h.colour_count = colouring.colour_count;
-  h.rounds = colouring.rounds;
-  h.colour = grt::test::to_host_vector(colouring.colour, d.contacts.count);
-  h.offset = grt::test::to_host_vector(colouring.colour_offset, colouring.colour_count + 1);
-  h.by_colour = grt::test::to_host_vector(colouring.colour_contact, d.contacts.count);
-  return h;
+  return host_colouring(colouring, d.contacts.count);
 }
 
 // Contacts sharing a grain with c, from the contacts' members.
@@ -58,17 +64,23 @@ std::vector<std::vector<int>> adjacency(const HostContacts& k) {
 // proposes a colour of its palette 0 .. (neighbours) that its coloured neighbours do not have,
 // the one numbered hash(hash(key) + round) modulo their number, and keeps it unless an
 // uncoloured neighbour of higher priority, (hash(key), index), proposed the same; then the
-// colours that occur are renumbered.
-std::vector<int> reference_colours(const HostContacts& k, int& rounds) {
+// colours that occur are renumbered. With a start, a contact starts with its start colour unless
+// an adjacent contact of higher priority has the same one.
+std::vector<int> reference_colours(const HostContacts& k, int& rounds, const std::vector<int>& start = {}) {
   const auto adjacent = adjacency(k);
   const int n = int(k.key.size());
-  std::vector<int> colour(n, -1);
   auto outranks = [&](int d, int c) {
     const auto hd = grt::colouring_hash(k.key[d]), hc = grt::colouring_hash(k.key[c]);
     return hd > hc || (hd == hc && d > c);
   };
-  rounds = 0;
-  for (int left = n; left > 0; ++rounds) {
+  std::vector<int> colour(n, -1);
+  for (int c = 0; c < int(start.size()); ++c) {
+    colour[c] = start[c];
+    for (int d : adjacent[c])
+      if (start[d] == start[c] && outranks(d, c)) colour[c] = -1;
+  }
+  int left = int(std::count(colour.begin(), colour.end(), -1));
+  for (rounds = 0; left > 0; ++rounds) {
     std::vector<int> proposal = colour;
     for (int c = 0; c < n; ++c) {
       if (colour[c] >= 0) continue;
@@ -97,13 +109,7 @@ std::vector<int> reference_colours(const HostContacts& k, int& rounds) {
   return colour;
 }
 
-template <class Space>
-void expect_valid_and_as_documented(const HostGrains& g, const grt::DetectionSettings& b) {
-  HostContacts k;
-  const auto h = colour_on<Space>(g, b, k);
-  int rounds = 0;
-  EXPECT_EQ(h.colour, reference_colours(k, rounds));
-  EXPECT_EQ(h.rounds, rounds);
+void expect_valid(const HostColouring& h, const HostContacts& k) {
   const auto adjacent = adjacency(k);
   std::size_t most_adjacent = 0;
   for (int c = 0; c < int(k.key.size()); ++c) {
@@ -124,6 +130,39 @@ void expect_valid_and_as_documented(const HostGrains& g, const grt::DetectionSet
     }
   }
 }
+
+template <class Space>
+void expect_valid_and_as_documented(const HostGrains& g, const grt::DetectionSettings& b) {
+  HostContacts k;
+  const auto h = colour_on<Space>(g, b, k);
+  int rounds = 0;
+  EXPECT_EQ(h.colour, reference_colours(k, rounds));
+  EXPECT_EQ(h.rounds, rounds);
+  expect_valid(h, k);
+}
+
+/// A dense random packing coloured afresh, then its grains moved a little and detected again:
+/// the second step's contacts and the first's colouring, carried over to them by key.
+template <class Space>
+struct SecondStep {
+  using Mem = typename Space::memory_space;
+  grt::test::Detected<Space> first, second;
+  grt::ContactColouring<Mem> first_colouring;
+  Kokkos::View<int*, Mem> start;
+
+  explicit SecondStep(double shift_d) {
+    const double d0 = 1e-3;
+    auto g = random_grains(4000, 0.04, 0.04, d0, 23);
+    const grt::DetectionSettings b{0.04, 0.04, 0.2 * d0};
+    first = grt::test::detect<Space>(g, b);
+    grt::colour_contacts<Space>(first.contacts, first_colouring);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> shift(-shift_d * d0, shift_d * d0);
+    for (int i = 0; i < g.size(); ++i) g.x[i] += shift(rng), g.y[i] += shift(rng);
+    second = grt::test::detect<Space>(g, b);
+    grt::carry_over_by_key<Space>(first.contacts, first_colouring.colour, second.contacts, start, -1, "start");
+  }
+};
 
 }  // namespace
 
@@ -164,6 +203,47 @@ TYPED_TEST(ContactColouring, AdversarialContactSets) {
   for (int row = 0; row < 20; ++row)
     for (int col = 0; col < 20; ++col) lattice.add((col + 0.5) * d, (row + 0.5) * d, d);
   expect_valid_and_as_documented<TypeParam>(lattice, {20 * d, 20 * d, 0.1 * d});
+}
+
+// From step to step, the contacts that persist keep their colour classes (two of them share a
+// colour after if and only if they did before) and only the new ones are coloured, in fewer
+// rounds than a fresh colouring; the result is the documented rules' with that start.
+TYPED_TEST(ContactColouring, CarriedColoursAreKeptAndOnlyNewContactsColoured) {
+  SecondStep<TypeParam> step(0.05);
+  grt::ContactColouring<typename TypeParam::memory_space> colouring;
+  grt::colour_contacts<TypeParam>(step.second.contacts, colouring, step.start);
+  const int n = step.second.contacts.count;
+  const auto h = host_colouring(colouring, n);
+  const auto k = grt::test::to_host(step.second.contacts);
+  const auto start = grt::test::to_host_vector(step.start, n);
+  int rounds = 0;
+  EXPECT_EQ(h.colour, reference_colours(k, rounds, start));
+  EXPECT_EQ(h.rounds, rounds);
+  expect_valid(h, k);
+  std::vector<int> kept;
+  for (int c = 0; c < n; ++c)
+    if (start[c] >= 0) kept.push_back(c);
+  ASSERT_GT(int(kept.size()), n / 2);
+  ASSERT_LT(int(kept.size()), n);  // some contacts are new
+  for (std::size_t a = 0; a < kept.size(); a += 7)
+    for (std::size_t b = a + 1; b < kept.size(); b += 13)
+      EXPECT_EQ(start[kept[a]] == start[kept[b]], h.colour[kept[a]] == h.colour[kept[b]]);
+  EXPECT_LT(h.rounds, step.first_colouring.rounds);
+}
+
+// A start that is no colouring at all (every contact colour 0, as a tampered checkpoint might
+// hold) is mended into a valid one by the documented rule.
+TYPED_TEST(ContactColouring, ConflictingStartColoursAreMended) {
+  SecondStep<TypeParam> step(0.0);
+  Kokkos::deep_copy(step.start, 0);
+  grt::ContactColouring<typename TypeParam::memory_space> colouring;
+  grt::colour_contacts<TypeParam>(step.second.contacts, colouring, step.start);
+  const int n = step.second.contacts.count;
+  const auto h = host_colouring(colouring, n);
+  const auto k = grt::test::to_host(step.second.contacts);
+  int rounds = 0;
+  EXPECT_EQ(h.colour, reference_colours(k, rounds, std::vector<int>(n, 0)));
+  expect_valid(h, k);
 }
 
 TEST(ContactColouringDeterminism, SerialAndDefaultSpaceAgreeBitwise) {

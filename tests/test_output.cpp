@@ -604,6 +604,7 @@ grt::CheckpointState sample_state(std::size_t grains, unsigned seed) {
   s.last_dt_s = 1.5e-5;
   s.contact_keys = {-1, 0, 42, std::numeric_limits<std::int64_t>::max(), std::numeric_limits<std::int64_t>::min()};
   s.contact_impulses = uniform<double>(5, 0.0, 1e-9, seed + 5);
+  s.contact_colours = {0, 3, 1, std::numeric_limits<std::int32_t>::max(), 2};
   s.grid_nx = 6;
   s.grid_ny = 3;
   s.pressure_pa = uniform<double>(18, -300.0, 300.0, seed + 6);
@@ -623,6 +624,7 @@ void expect_bitwise_equal(const grt::CheckpointState& a, const grt::CheckpointSt
   EXPECT_TRUE(same_bits(a.last_dt_s, b.last_dt_s));
   EXPECT_TRUE(same_bits(a.contact_keys, b.contact_keys));
   EXPECT_TRUE(same_bits(a.contact_impulses, b.contact_impulses));
+  EXPECT_EQ(a.contact_colours, b.contact_colours);
   EXPECT_EQ(a.grid_nx, b.grid_nx);
   EXPECT_EQ(a.grid_ny, b.grid_ny);
   EXPECT_TRUE(same_bits(a.pressure_pa, b.pressure_pa));

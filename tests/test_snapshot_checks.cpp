@@ -64,6 +64,7 @@ grt::CheckpointState builtin_checkpoint() {
                     grt::contact_key(7, 8),  grt::contact_key(85, grt::wall_code(int(grt::Wall::right))),
                     grt::contact_key(90, 91)};
   c.contact_impulses = {1e-9, 2e-9, 0.0, 5e-10, 3e-9, 1e-10, 4e-9};
+  c.contact_colours = {0, 1, 2, 3, 0, 0, 0};
   const grt::NodeGrid grid = grt::scene_node_grid(scene);
   c.grid_nx = grid.nx;
   c.grid_ny = grid.ny;
@@ -147,6 +148,8 @@ const std::vector<Corruption>& corruptions() {
        },
        "/gas/pressure_pa[5, 7]"},
       {"ContactKeysAreInReverseOrder", reverse_contact_keys, "/contacts/keys[1]"},
+      {"ColourIsOutOfRange", [](const std::string& p) { overwrite_one<std::int32_t>(p, "/contacts/colours", {4}, 7); },
+       "/contacts/colours[4]"},
       {"DiameterIsNegative",
        [](const std::string& p) { overwrite_one<Real>(p, "/grains/diameter_m", {17}, Real(-1e-4)); },
        "/grains/diameter_m[17]"},
@@ -240,6 +243,7 @@ TEST(SnapshotChecks, ASavedPackingHasNoStepToContinueWithSoItIsNoRestart) {
   packing.time_s = packing.dt_s = packing.last_dt_s = 0.0;
   packing.contact_keys.clear();
   packing.contact_impulses.clear();
+  packing.contact_colours.clear();
   packing.pressure_pa.clear();
   packing.solid_fraction.clear();
   packing.grid_nx = packing.grid_ny = 0;

@@ -37,6 +37,8 @@ void write_state(h5::File& file, const CheckpointState& state) {
   write_array(file, "/grains/diameter_m", state.diameter_m, {n});
   write_array(file, "/contacts/keys", state.contact_keys, {state.contact_keys.size()});
   write_array(file, "/contacts/impulses", state.contact_impulses, {state.contact_impulses.size()});
+  if (!state.contact_colours.empty())
+    write_array(file, "/contacts/colours", state.contact_colours, {state.contact_colours.size()});
   write_array(file, "/gas/pressure_pa", state.pressure_pa, {hsize_t(state.grid_ny), hsize_t(state.grid_nx)});
   write_array(file, "/gas/solid_fraction", state.solid_fraction, {hsize_t(state.grid_ny), hsize_t(state.grid_nx)});
   write_array(file, "/rng/state", state.rng_state, {state.rng_state.size()});
@@ -75,6 +77,7 @@ CheckpointState read_state(const h5::File& file) {
   state.velocity_mps = file.read<Real>("/grains/velocity_mps");
   state.contact_keys = file.read<std::int64_t>("/contacts/keys");
   state.contact_impulses = file.read<double>("/contacts/impulses");
+  if (file.exists("/contacts/colours")) state.contact_colours = file.read<std::int32_t>("/contacts/colours");
   const h5::Shape pressure_shape = file.shape("/gas/pressure_pa");
   if (pressure_shape.size() != 2) file.fail("/gas/pressure_pa", "expected a 2-D dataset");
   state.grid_ny = int(pressure_shape[0]);
@@ -93,6 +96,7 @@ void CheckpointState::validate() const {
   require_size("position_m", position_m.size(), 2 * n);
   require_size("velocity_mps", velocity_mps.size(), 2 * n);
   require_size("contact_impulses", contact_impulses.size(), contact_keys.size());
+  if (!contact_colours.empty()) require_size("contact_colours", contact_colours.size(), contact_keys.size());
   if (grid_nx < 0 || grid_ny < 0) throw std::invalid_argument("checkpoint grid size is negative");
   require_size("pressure_pa", pressure_pa.size(), std::size_t(grid_nx) * std::size_t(grid_ny));
   require_size("solid_fraction", solid_fraction.size(), std::size_t(grid_nx) * std::size_t(grid_ny));

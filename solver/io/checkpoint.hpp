@@ -29,6 +29,9 @@ struct CheckpointState {
   /// it) per impulse.
   std::vector<std::int64_t> contact_keys;
   std::vector<double> contact_impulses;  ///< N·s, double as the contact solver holds them
+  /// The colour of each contact in the Gauss–Seidel sweeps, which the next colouring starts
+  /// from; empty where the scheme has none (or from a checkpoint written before colours were kept).
+  std::vector<std::int32_t> contact_colours;
 
   int grid_nx = 0;
   int grid_ny = 0;

@@ -130,6 +130,14 @@ class SnapshotChecker {
       if (!(std::isfinite(impulse) && impulse >= 0.0))
         reject(element("/contacts/impulses", c), number(impulse) + " N s, expected a finite impulse >= 0");
     }
+    // A colour of the palette 0 .. (contacts sharing a grain), so below the contact count; two
+    // adjacent contacts with one colour are mended by the next colouring (colour_contacts).
+    for (std::size_t c = 0; c < s_.contact_colours.size(); ++c) {
+      const std::int32_t colour = s_.contact_colours[c];
+      if (colour < 0 || std::size_t(colour) >= keys.size())
+        reject(element("/contacts/colours", c),
+               std::to_string(colour) + ", expected a colour in [0, " + std::to_string(keys.size()) + ")");
+    }
   }
 
   void gas() const {

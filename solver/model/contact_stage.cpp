@@ -21,15 +21,25 @@ void ContactStage<ExecSpace>::detect(const Grains<Mem>& grains) {
   const DetectionSettings detection{settings_.width_m, settings_.height_m, settings_.alert_distance_m};
   detect_contacts<ExecSpace>(grains, bins_, detection, current_);
   warm_start_impulses<ExecSpace>(previous_, previous_impulse_, current_, impulse_);
+  if (previous_coloured_)
+    carry_over_by_key<ExecSpace>(previous_, workspace_.colouring.colour, current_, workspace_.start_colour, -1,
+                                 "contact_start_colour");
+  else
+    workspace_.start_colour = {};
+  previous_coloured_ = false;
 }
 
 template <class ExecSpace>
 ProjectionReport ContactStage<ExecSpace>::project(const Grains<Mem>& grains,
-                                                  const typename Grains<Mem>::Vector& free_velocity_mps, double dt_s) {
+                                                  const typename Grains<Mem>::Vector& free_velocity_mps, double dt_s,
+                                                  std::int64_t step) {
   ProjectionSettings projection = settings_.projection;
   projection.dt_s = dt_s;
-  return project_contacts<ExecSpace>(current_, grains.inv_mass_per_kg, free_velocity_mps, impulse_, grains.velocity_mps,
-                                     projection, workspace_);
+  projection.colour_order_seed = step;
+  const ProjectionReport report = project_contacts<ExecSpace>(current_, grains.inv_mass_per_kg, free_velocity_mps,
+                                                              impulse_, grains.velocity_mps, projection, workspace_);
+  previous_coloured_ = projection.scheme == ProjectionScheme::coloured_gauss_seidel;
+  return report;
 }
 
 template <class ExecSpace>
@@ -64,6 +74,10 @@ ContactMemory ContactStage<ExecSpace>::memory() const {
   auto impulses = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), impulse_);
   m.key.assign(keys.data(), keys.data() + n);
   m.impulse_Ns.assign(impulses.data(), impulses.data() + n);
+  if (previous_coloured_) {
+    auto colours = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), workspace_.colouring.colour);
+    m.colour.assign(colours.data(), colours.data() + n);
+  }
   return m;
 }
 
@@ -71,7 +85,8 @@ template <class ExecSpace>
 void ContactStage<ExecSpace>::restore(const ContactMemory& memory) {
   const int n = int(memory.key.size());
   // The restored list has no per-grain offsets, so the next warm start searches all of it
-  // (it is sorted by key, as detection stores it): the same impulses as an uninterrupted run.
+  // (it is sorted by key, as detection stores it): the same impulses and colours as an
+  // uninterrupted run.
   current_ = Contacts<Mem>();
   current_.count = n;
   current_.key = typename Contacts<Mem>::KeyView("restored_contact_key", n);
@@ -81,6 +96,12 @@ void ContactStage<ExecSpace>::restore(const ContactMemory& memory) {
   for (int c = 0; c < n; ++c) keys(c) = memory.key[c], impulses(c) = memory.impulse_Ns[c];
   Kokkos::deep_copy(current_.key, keys);
   Kokkos::deep_copy(impulse_, impulses);
+  previous_coloured_ = !memory.colour.empty();
+  if (!previous_coloured_) return;
+  workspace_.colouring.colour = typename ContactColouring<Mem>::IndexView("restored_contact_colour", n);
+  auto colours = Kokkos::create_mirror_view(workspace_.colouring.colour);
+  for (int c = 0; c < n; ++c) colours(c) = memory.colour[c];
+  Kokkos::deep_copy(workspace_.colouring.colour, colours);
 }
 
 #define GRT_INSTANTIATE(Space) template class ContactStage<Space>;

@@ -22,10 +22,12 @@ struct ContactStageSettings {
   ProjectionSettings projection;  ///< dt_s is set per step
 };
 
-/// Warm-start impulses in a portable form (checkpoints): contact keys and impulses.
+/// What the contact solve carries from step to step, in a portable form (checkpoints): contact
+/// keys, impulses, and the colours of the Gauss–Seidel sweeps (empty if the scheme has none).
 struct ContactMemory {
   std::vector<std::int64_t> key;
   std::vector<double> impulse_Ns;
+  std::vector<int> colour;
 };
 
 template <class ExecSpace>
@@ -35,13 +37,15 @@ class ContactStage {
 
   explicit ContactStage(const ContactStageSettings& settings);
 
-  /// Bins the grains and finds their contacts; warm-starts the impulses from the last call.
+  /// Bins the grains and finds their contacts; warm-starts the impulses and the colouring from
+  /// the last call.
   void detect(const Grains<Mem>& grains);
 
   /// Solves the contact impulses for free velocities `free_velocity_mps` over `dt_s`, writing
-  /// the corrected velocities into grains.velocity_mps.
+  /// the corrected velocities into grains.velocity_mps; `step` (the simulation's step number)
+  /// seeds the order of the colours in the sweeps (ProjectionSettings::colour_order_seed).
   ProjectionReport project(const Grains<Mem>& grains, const typename Grains<Mem>::Vector& free_velocity_mps,
-                           double dt_s);
+                           double dt_s, std::int64_t step);
 
   /// Largest overlap −gap over the contacts found by the last detect() (m; 0 if none).
   double max_overlap_m() const;
@@ -50,7 +54,7 @@ class ContactStage {
   int contact_count() const { return current_.count; }
 
   ContactMemory memory() const;
-  /// Restores warm-start impulses (e.g. from a checkpoint) for the next detect().
+  /// Restores warm-start impulses and colours (e.g. from a checkpoint) for the next detect().
   void restore(const ContactMemory& memory);
 
  private:
@@ -60,6 +64,9 @@ class ContactStage {
   Contacts<Mem> current_, previous_;
   ImpulseView<Mem> impulse_, previous_impulse_;
   ProjectionWorkspace<Mem> workspace_;
+  /// workspace_.colouring.colour holds current_'s colours (after project() or restore()), for the
+  /// next detect() to carry over
+  bool previous_coloured_ = false;
 };
 
 }  // namespace grt

@@ -194,7 +194,7 @@ StepReport Simulation<ExecSpace>::advance() {
     free_velocity<ExecSpace>(grains_.velocity_mps, gas_acceleration_, physics_.gravity_x_mps2, physics_.gravity_y_mps2,
                              dt, free_velocity_);
   });
-  timer_.time("contact sweeps", [&] { report.contacts = contacts_.project(grains_, free_velocity_, dt); });
+  timer_.time("contact sweeps", [&] { report.contacts = contacts_.project(grains_, free_velocity_, dt, report.step); });
   timer_.time("integration", [&] { advance_positions<ExecSpace>(grains_.position_m, grains_.velocity_mps, dt); });
   timer_.time("checks", [&] {
     report.health = check_grains<ExecSpace>(grains_, scene_.cell.width_m, scene_.cell.height_m);

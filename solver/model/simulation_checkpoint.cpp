@@ -14,6 +14,7 @@ CheckpointState checkpoint_of(const SimulationSnapshot& s, const NodeGrid& grid,
   c.diameter_m = s.diameter_m;
   c.contact_keys = s.contacts.key;
   c.contact_impulses = s.contacts.impulse_Ns;
+  c.contact_colours.assign(s.contacts.colour.begin(), s.contacts.colour.end());
   c.grid_nx = gas ? grid.nx : 0;
   c.grid_ny = gas ? grid.ny : 0;
   c.pressure_pa = s.overpressure_Pa;
@@ -34,6 +35,7 @@ SimulationSnapshot snapshot_of(const CheckpointState& c) {
   s.diameter_m = c.diameter_m;
   s.contacts.key = c.contact_keys;
   s.contacts.impulse_Ns = c.contact_impulses;
+  s.contacts.colour.assign(c.contact_colours.begin(), c.contact_colours.end());
   s.overpressure_Pa = c.pressure_pa;
   s.solid_fraction = c.solid_fraction;
   return s;
