@@ -52,7 +52,7 @@ fi
 
 PACKAGES=(g++ cmake ninja-build git pkg-config xz-utils
   libeigen3-dev libfftw3-dev libhdf5-dev hdf5-tools
-  libgtest-dev libbenchmark-dev libtomlplusplus-dev libcli11-dev
+  libgtest-dev libbenchmark-dev libtomlplusplus-dev libcli11-dev libopenmpi-dev openmpi-bin
   clang-format python3-numpy python3-matplotlib python3-h5py)
 ((PARAVIEW)) && PACKAGES+=(paraview python3-paraview)
 KOKKOS_VERSION=3.4.1
