@@ -36,6 +36,13 @@ int run_on_device(const std::vector<std::string>& kokkos_arguments, const RunOpt
   return device != nullptr ? device->run(kokkos_arguments, options) : refuse_run_without_device(error);
 }
 
+int run_many_on_device(const std::vector<std::string>& kokkos_arguments, const std::vector<RunOptions>& runs,
+                       const RunListener& listener) {
+  std::string error;
+  const DeviceCommands* device = load_device_commands(error);
+  return device != nullptr ? device->run_many(kokkos_arguments, runs, listener) : refuse_run_without_device(error);
+}
+
 build::Info device_info(const std::vector<std::string>& kokkos_arguments) {
   std::string error;
   const DeviceCommands* device = load_device_commands(error);

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/grt-kokkos/device_session.hpp"
 #include "apps/grt-kokkos/run_command.hpp"
 #include "solver/io/build_info.hpp"
 
@@ -13,6 +14,10 @@ namespace grt {
 
 /// `grt-kokkos run` on the device; without one, one line on stderr and run_bad_input.
 int run_on_device(const std::vector<std::string>& kokkos_arguments, const RunOptions& options);
+
+/// DeviceCommands::run_many on the device; without one, one line on stderr and run_bad_input.
+int run_many_on_device(const std::vector<std::string>& kokkos_arguments, const std::vector<RunOptions>& runs,
+                       const RunListener& listener);
 
 /// `grt-kokkos info`: the build's report, with the device part or the reason it is unavailable.
 build::Info device_info(const std::vector<std::string>& kokkos_arguments);

@@ -33,14 +33,33 @@ std::string reason_of(const std::exception& error) {
   return "Kokkos could not start: " + reason;
 }
 
-int run(const std::vector<std::string>& kokkos_arguments, const RunOptions& options) {
+/// Kokkos started for `work`, which returns an exit code; without a device, run's refusal.
+template <class Work>
+int on_device(const std::vector<std::string>& kokkos_arguments, const Work& work) {
   std::optional<DeviceSession> session;
   try {
     session.emplace(kokkos_arguments);
   } catch (const std::exception& error) {
     return refuse_run_without_device(reason_of(error));
   }
-  return run_command(options);
+  return work();
+}
+
+int run(const std::vector<std::string>& kokkos_arguments, const RunOptions& options) {
+  return on_device(kokkos_arguments, [&] { return run_command(options); });
+}
+
+int run_many(const std::vector<std::string>& kokkos_arguments, const std::vector<RunOptions>& runs,
+             const RunListener& listener) {
+  return on_device(kokkos_arguments, [&] {
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      listener.started(i);
+      const RunOutcome outcome = run_with_outcome(runs[i]);
+      listener.finished(i, outcome);
+      if (outcome.exit_code > 128) return outcome.exit_code;
+    }
+    return int(run_ok);
+  });
 }
 
 build::Info info(const std::vector<std::string>& kokkos_arguments) {
@@ -56,6 +75,6 @@ build::Info info(const std::vector<std::string>& kokkos_arguments) {
 }  // namespace grt
 
 extern "C" const grt::DeviceCommands* grt_device_commands() {
-  static const grt::DeviceCommands commands{&grt::run, &grt::info};
+  static const grt::DeviceCommands commands{&grt::run, &grt::run_many, &grt::info};
   return &commands;
 }

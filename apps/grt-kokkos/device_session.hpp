@@ -5,7 +5,9 @@
 // a GPU driver, so --help, --version and analyze work on a machine without a usable device.
 // Plain C++: the front end is not compiled by nvcc.
 
+#include <cstddef>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -14,11 +16,24 @@
 
 namespace grt {
 
+/// What run_many tells its caller, on the caller's thread: before run i starts, and after it ended.
+struct RunListener {
+  std::function<void(std::size_t run)> started;
+  std::function<void(std::size_t run, const RunOutcome& outcome)> finished;
+};
+
 /// The module's entry points. `kokkos_arguments`: argv[0], then the --kokkos-... options; each
-/// call starts Kokkos with them and finalises it before it returns. One call per process.
+/// call starts Kokkos with them and finalises it before it returns. One call per process:
+/// Kokkos cannot be started again once finalised.
 struct DeviceCommands {
   /// `grt-kokkos run`; if Kokkos cannot start, one line on stderr and run_bad_input.
   int (*run)(const std::vector<std::string>& kokkos_arguments, const RunOptions& options);
+  /// Several runs one after another in one Kokkos session (`grt-kokkos ensemble`). A run that
+  /// fails does not stop the others; one that is interrupted (exit code 128 + signal) does, and
+  /// its code is returned. Otherwise run_ok, or, if Kokkos cannot start, one line on stderr and
+  /// run_bad_input before any run.
+  int (*run_many)(const std::vector<std::string>& kokkos_arguments, const std::vector<RunOptions>& runs,
+                  const RunListener& listener);
   /// The build's report with the device part, or with device_error if Kokkos cannot start.
   build::Info (*info)(const std::vector<std::string>& kokkos_arguments);
 };

@@ -184,7 +184,7 @@ class Run {
     }
   }
 
-  int execute() {
+  RunOutcome execute() {
     install_interrupt_handlers();
     write_frame();
     if (analyzer_) analyze();
@@ -204,11 +204,13 @@ class Run {
     finish_outputs();
     summarise(progress.wall_seconds());
     if (interrupt_requested()) {
-      std::fprintf(stderr, "interrupted at t = %.6f s: checkpoint %s written; continue with --restart %s\n",
-                   sim_->time_s(), checkpoint_path_.c_str(), checkpoint_path_.c_str());
-      return 128 + interrupt_signal();
+      char message[64];
+      std::snprintf(message, sizeof message, "interrupted at t = %.6f s", sim_->time_s());
+      std::fprintf(stderr, "%s: checkpoint %s written; continue with --restart %s\n", message, checkpoint_path_.c_str(),
+                   checkpoint_path_.c_str());
+      return {128 + interrupt_signal(), message};
     }
-    return run_ok;
+    return {};
   }
 
  private:
@@ -278,15 +280,16 @@ class Run {
     output_->close();
   }
 
-  int fail(const SimulationError& error) {
-    std::fprintf(stderr, "error: the simulation failed at %s\n", error.what());
+  RunOutcome fail(const SimulationError& error) {
+    const std::string message = std::string("the simulation failed at ") + error.what();
+    std::fprintf(stderr, "error: %s\n", message.c_str());
     output_->close();
     const std::size_t frames = output_->frame_count();
     std::fprintf(stderr, "  output %s is valid and holds %zu frame%s up to the last one before the failure\n",
                  output_path_.c_str(), frames, frames == 1 ? "" : "s");
     if (fs::exists(checkpoint_path_))
       std::fprintf(stderr, "  the last checkpoint %s is untouched\n", checkpoint_path_.c_str());
-    return run_failed;
+    return {run_failed, message};
   }
 
   void summarise(double wall_s) const {
@@ -356,9 +359,15 @@ void check_paths(const RunOptions& options, const Scene& scene, const std::strin
   check_can_create(packing_path, options.force || saved_packing_of(packing_path, scene).has_value());
 }
 
+/// An error that ends the run before its time loop: reported on stderr, and its outcome.
+RunOutcome refused(int exit_code, const std::string& message) {
+  std::fprintf(stderr, "error: %s\n", message.c_str());
+  return {exit_code, message};
+}
+
 }  // namespace
 
-int run_command(const RunOptions& options) {
+RunOutcome run_with_outcome(const RunOptions& options) {
   try {
     std::optional<CheckpointState> restart;
     const Scene scene = resolve_scene(options, restart);
@@ -383,16 +392,14 @@ int run_command(const RunOptions& options) {
     Run run(scene, std::move(simulation), output_path, options.force);
     return run.execute();
   } catch (const SceneError& error) {
-    std::fprintf(stderr, "error: %s\n", error.what());
+    return refused(run_bad_input, error.what());
   } catch (const FileError& error) {
-    std::fprintf(stderr, "error: %s\n", error.what());
+    return refused(run_bad_input, error.what());
   } catch (const std::invalid_argument& error) {
-    std::fprintf(stderr, "error: %s\n", error.what());
+    return refused(run_bad_input, error.what());
   } catch (const SimulationError& error) {
-    std::fprintf(stderr, "error: settling the packing failed at %s\n", error.what());
-    return run_failed;
+    return refused(run_failed, std::string("settling the packing failed at ") + error.what());
   }
-  return run_bad_input;
 }
 
 }  // namespace grt
