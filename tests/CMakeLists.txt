@@ -21,7 +21,7 @@ endfunction()
 grt_add_test(test_harness test_harness.cpp test_reductions.cpp test_progress.cpp)
 grt_add_test(test_solver test_grain_placement.cpp test_simulation.cpp)
 grt_add_test(test_kernels test_cell_binning.cpp test_node_grid.cpp)
-grt_add_test(test_analysis test_analysis.cpp)
+grt_add_test(test_analysis test_analysis.cpp test_onset.cpp)
 grt_add_test(test_scene test_scene.cpp test_scene_files.cpp)
 # The shipped scenes and docs/scenes.md are read from the source tree.
 target_compile_definitions(test_scene PRIVATE GRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
