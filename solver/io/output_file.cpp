@@ -404,6 +404,22 @@ std::vector<double> OutputReader::solid_fraction(std::size_t frame) const {
   return values;
 }
 
+double OutputReader::grain_diameter_m() const {
+  return file_->attribute<double>("/", "grain_diameter_m");
+}
+
+bool OutputReader::has_dataset(const std::string& name) const {
+  return file_->exists(name);
+}
+
+std::vector<double> OutputReader::doubles(const std::string& name, std::vector<std::size_t>* shape) const {
+  if (shape != nullptr) {
+    const h5::Shape dims = file_->shape(name);
+    shape->assign(dims.begin(), dims.end());
+  }
+  return file_->read<double>(name);
+}
+
 AnalysisWriter::AnalysisWriter(h5::File& file, const std::string& group, std::size_t nx, ArrayRef<double> k_per_m,
                                double interface_threshold)
     : datasets_(std::make_unique<OutputDatasets>(file)), prefix_(group + "/") {

@@ -224,6 +224,13 @@ class OutputReader {
   /// ny·nx values, row-major (j, i), of /fields/solid_fraction[frame], as double whatever the
   /// file's precision (the conversion from float is exact).
   std::vector<double> solid_fraction(std::size_t frame) const;
+  /// The root attribute grain_diameter_m.
+  double grain_diameter_m() const;
+  /// Whether the file holds the dataset `name` ("/analysis/mean_k_per_m").
+  bool has_dataset(const std::string& name) const;
+  /// Every value of a floating-point dataset, row-major, as double; with its shape in `shape`
+  /// if given. For the series of /analysis and /stats.
+  std::vector<double> doubles(const std::string& name, std::vector<std::size_t>* shape = nullptr) const;
 
  private:
   std::string path_;
