@@ -13,12 +13,24 @@ option(GRT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 set(GRT_PRECISION "double" CACHE STRING "Floating-point type of grain and field data (double or float)")
 set_property(CACHE GRT_PRECISION PROPERTY STRINGS double float)
 set(GRT_SANITIZE "" CACHE STRING "Sanitizers for Debug builds, e.g. address,undefined")
+set(GRT_ENABLE_MPI "AUTO" CACHE STRING "Spread ensembles over MPI ranks: AUTO (if MPI is found), ON (required) or OFF")
+set_property(CACHE GRT_ENABLE_MPI PROPERTY STRINGS AUTO ON OFF)
 
 # scripts/setup.sh builds Kokkos into GRT_KOKKOS_PREFIX or this default prefix; Kokkos_ROOT
 # (CMake or environment) wins over both.
 set(GRT_DEFAULT_KOKKOS_PREFIX "/opt/grt-kokkos/kokkos-3.4.1")
 find_package(Kokkos 3.4 REQUIRED HINTS "$ENV{GRT_KOKKOS_PREFIX}" "${GRT_DEFAULT_KOKKOS_PREFIX}")
 message(STATUS "Kokkos ${Kokkos_VERSION} from ${Kokkos_DIR}, devices: ${Kokkos_DEVICES}")
+
+# MPI only in the host-only front end (the ensemble command); the C API, not the C++ bindings.
+set(MPI_CXX_SKIP_MPICXX ON)
+if(GRT_ENABLE_MPI STREQUAL "AUTO")
+  find_package(MPI COMPONENTS CXX)
+elseif(GRT_ENABLE_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
+set(GRT_HAVE_MPI ${MPI_CXX_FOUND})
+message(STATUS "MPI for grt-kokkos ensemble: ${GRT_HAVE_MPI} (GRT_ENABLE_MPI=${GRT_ENABLE_MPI})")
 
 include(GrtCompileOptions)
 include(GrtBuildInfo)

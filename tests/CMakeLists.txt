@@ -22,6 +22,8 @@ grt_add_test(test_harness test_harness.cpp test_reductions.cpp test_progress.cpp
 grt_add_test(test_solver test_grain_placement.cpp test_simulation.cpp)
 grt_add_test(test_kernels test_cell_binning.cpp test_node_grid.cpp)
 grt_add_test(test_analysis test_analysis.cpp test_onset.cpp)
+grt_add_test(test_ensemble test_ensemble.cpp)
+target_link_libraries(test_ensemble PRIVATE grt_app_ensemble)
 grt_add_test(test_scene test_scene.cpp test_scene_files.cpp)
 # The shipped scenes and docs/scenes.md are read from the source tree.
 target_compile_definitions(test_scene PRIVATE GRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -71,3 +73,17 @@ foreach(case kokkos_fails help_version_analyze info_without_device run_without_d
                                     $<TARGET_FILE:grt-kokkos>)
   set_tests_properties(cli.${case} PROPERTIES ENVIRONMENT "${GRT_TEST_ENVIRONMENT}")
 endforeach()
+
+# The ensemble command (tests/ensemble_check.py): over 2 MPI ranks with FindMPI's launcher (skipped,
+# status 77, only in a build without MPI), and in one process.
+if(GRT_HAVE_MPI)
+  set(GRT_TEST_MPIEXEC ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS})
+else()
+  set(GRT_TEST_MPIEXEC none)
+endif()
+add_test(NAME ensemble_mpi COMMAND ${GRT_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/ensemble_check.py mpi
+                                   $<TARGET_FILE:grt-kokkos> ${CMAKE_CURRENT_BINARY_DIR}/ensemble-mpi ${GRT_TEST_MPIEXEC})
+add_test(NAME ensemble_sequential COMMAND ${GRT_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/ensemble_check.py sequential
+                                          $<TARGET_FILE:grt-kokkos> ${CMAKE_CURRENT_BINARY_DIR}/ensemble-sequential)
+set_tests_properties(ensemble_mpi PROPERTIES ENVIRONMENT "${GRT_TEST_ENVIRONMENT}" SKIP_RETURN_CODE 77)
+set_tests_properties(ensemble_sequential PROPERTIES ENVIRONMENT "${GRT_TEST_ENVIRONMENT}")

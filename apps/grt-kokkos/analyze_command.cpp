@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "apps/grt-kokkos/csv_text.hpp"
 #include "solver/io/file_io.hpp"
 #include "solver/scene/scene.hpp"
 
@@ -13,13 +14,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr double mm_per_m = 1e-3;  // k [1/mm] = k [1/m] × 1e-3, as the figure scripts convert
-
-/// `value` as %.17g, which reads back as the same double.
-std::string exact(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.17g", value);
-  return text;
-}
 
 double resolved_threshold(const OutputReader& reader, std::optional<double> requested) {
   const double threshold =

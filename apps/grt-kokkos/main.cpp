@@ -7,6 +7,8 @@
 
 #include "apps/grt-kokkos/analyze_command.hpp"
 #include "apps/grt-kokkos/device_module.hpp"
+#include "apps/grt-kokkos/ensemble_command.hpp"
+#include "apps/grt-kokkos/process_group.hpp"
 #include "apps/grt-kokkos/run_command.hpp"
 #include "apps/grt-kokkos/runtime.hpp"
 #include "solver/io/build_info.hpp"
@@ -29,6 +31,24 @@ void add_run_options(CLI::App& run, grt::RunOptions& o) {
   run.add_option("--save-packing", o.save_packing_path, "Save the settled packing to this file");
   run.add_flag("--force", o.force, "Overwrite existing output, checkpoint and packing files");
   run.get_option("--restart")->excludes(run.get_option("scene"))->excludes(run.get_option("--packing"));
+}
+
+/// --member is only set in `o` when given.
+CLI::Option* add_ensemble_options(CLI::App& ensemble, grt::EnsembleOptions& o, std::size_t& member) {
+  ensemble.add_option("scenes", o.scene_paths, "Scene files (TOML); without one the built-in scene")
+      ->check(CLI::ExistingFile);
+  ensemble.add_option("--seeds", o.seeds, "Seeds, e.g. 1,2,3: one member per scene and seed (grains.seed)")
+      ->required()
+      ->delimiter(',');
+  ensemble.add_option("--set", o.overrides, "Override a scene key of every member (repeatable)")
+      ->type_name("KEY=VALUE");
+  ensemble.add_option("-o,--output-dir", o.directory, "Directory of the members' files and the summary")->required();
+  auto* member_option = ensemble.add_option("--member", member,
+                                            "Run only member I (0-based, scene-major), e.g. $SLURM_ARRAY_TASK_ID; "
+                                            "writes no summary");
+  ensemble.add_flag("--summary-only", o.summary_only, "Run nothing; write the summary of what the directory holds")
+      ->excludes(member_option);
+  return member_option;
 }
 
 /// --threshold is only set in `o` when given, so the scene's threshold applies otherwise.
@@ -62,6 +82,12 @@ int main(int argc, char* argv[]) {
   grt::RunOptions run_options;
   auto* run = app.add_subcommand("run", "Run a simulation: settle the packing, turn the cell over, write the output");
   add_run_options(*run, run_options);
+  grt::EnsembleOptions ensemble_options;
+  std::size_t member = 0;
+  auto* ensemble = app.add_subcommand(
+      "ensemble", std::string("Run scene files x seeds into a directory, spread over MPI ranks (this build: ") +
+                      grt::ProcessGroup::transport() + "), and summarise them");
+  const CLI::Option* member_option = add_ensemble_options(*ensemble, ensemble_options, member);
   grt::AnalyzeOptions analyze_options;
   double threshold = 0.0;
   auto* analyze = app.add_subcommand(
@@ -78,6 +104,10 @@ int main(int argc, char* argv[]) {
 
   if (*info) std::cout << grt::build::format_info(grt::device_info(args.kokkos));
   if (*run) return grt::run_on_device(args.kokkos, run_options);
+  if (*ensemble) {
+    if (member_option->count() > 0) ensemble_options.member = member;
+    return grt::ensemble_command(args.kokkos, ensemble_options);
+  }
   if (*analyze) {
     if (threshold_option->count() > 0) analyze_options.interface_threshold = threshold;
     return grt::analyze_command(analyze_options);

@@ -1,0 +1,19 @@
+// ProcessGroup of this process alone (process_group.hpp), in a build without MPI: an ensemble
+// runs its members one after another.
+
+#include "apps/grt-kokkos/process_group.hpp"
+
+namespace grt {
+
+ProcessGroup::ProcessGroup() = default;
+ProcessGroup::~ProcessGroup() = default;
+
+int ProcessGroup::max_over_ranks(int value) const {
+  return value;
+}
+
+const char* ProcessGroup::transport() {
+  return "none";
+}
+
+}  // namespace grt
