@@ -14,19 +14,32 @@ import grt_analysis
 from grt_plots import MEAN_K, PER_MM, add_threshold_option, finish_inset, plt, save
 
 
-def collapse(runs, path):
+def collapse_axes(count):
+    """The figure, its axes, the inset and one colour per size (smallest first) of a collapse."""
     fig, ax = plt.subplots(figsize=(6.4, 4.8), constrained_layout=True)
     inset = ax.inset_axes([0.58, 0.56, 0.39, 0.4])
-    colours = plt.cm.plasma([0.85 * i / max(len(runs) - 1, 1) for i in range(len(runs))])
-    for colour, run in zip(colours, runs):
-        label = f"d = {run.grain_diameter_m * 1e6:.0f} µm"
-        ax.plot(run.time_s, run.grain_diameter_m * run.mean_k_per_m, color=colour, lw=1.4, label=label)
-        inset.plot(run.time_s, run.mean_k_per_m * PER_MM, color=colour, lw=1.0)
-    ax.set(xlabel="t (s)", ylabel=r"$d\,$" + MEAN_K, ylim=(0, None),
-           title=r"Data collapse of $d\,\langle k\rangle$")
+    colours = plt.cm.plasma([0.85 * i / max(count - 1, 1) for i in range(count)])
+    return fig, ax, inset, colours
+
+
+def size_label(grain_diameter_m):
+    return f"d = {grain_diameter_m * 1e6:.0f} µm"
+
+
+def finish_collapse(fig, ax, inset, path, title=r"Data collapse of $d\,\langle k\rangle$"):
+    ax.set(xlabel="t (s)", ylabel=r"$d\,$" + MEAN_K, ylim=(0, None), title=title)
     ax.legend(loc="lower left", fontsize=8, title="grain diameter", title_fontsize=8)
     finish_inset(inset, MEAN_K + " (1/mm)")
     save(fig, path)
+
+
+def collapse(runs, path):
+    fig, ax, inset, colours = collapse_axes(len(runs))
+    for colour, run in zip(colours, runs):
+        ax.plot(run.time_s, run.grain_diameter_m * run.mean_k_per_m, color=colour, lw=1.4,
+                label=size_label(run.grain_diameter_m))
+        inset.plot(run.time_s, run.mean_k_per_m * PER_MM, color=colour, lw=1.0)
+    finish_collapse(fig, ax, inset, path)
 
 
 def main():

@@ -22,6 +22,7 @@ import h5py
 import numpy as np
 
 SKIP = 77
+BANDS_SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts", "ensemble_bands.py")
 # 150 grains, 4 ms after the packing: about 0.3 s a member.
 TINY = """[cell]
 width_m = 0.003
@@ -221,8 +222,13 @@ def check_sequential(program, directory):
             fail("tiny-seed%d was not continued from its checkpoint:\n%s" % (s, output))
         same_series(ens, "tiny-seed%d" % s, run_alone(program, directory, s, later))
     expect_statuses(ens, {"tiny-seed5": "ok", "tiny-seed6": "ok"})
+    for band in ("std", "minmax"):
+        png = os.path.join(ens, "bands-%s.png" % band)
+        expect([sys.executable, BANDS_SCRIPT, os.path.join(ens, "summary.h5"), "--band", band, "-o", png], directory, 0)
+        if os.path.getsize(png) == 0:
+            fail("scripts/ensemble_bands.py wrote an empty %s" % png)
     print("one process: --member, --summary-only, the rest run by a plain call, bit-identical to a run alone; "
-          "continued from checkpoints to a later end, the series those of one run")
+          "continued from checkpoints to a later end, the series those of one run; the bands drawn")
 
 
 def main():
