@@ -84,9 +84,9 @@ int main(int argc, char* argv[]) {
   add_run_options(*run, run_options);
   grt::EnsembleOptions ensemble_options;
   std::size_t member = 0;
-  auto* ensemble = app.add_subcommand(
-      "ensemble", std::string("Run scene files x seeds into a directory, spread over MPI ranks (this build: ") +
-                      grt::ProcessGroup::transport() + "), and summarise them");
+  auto* ensemble =
+      app.add_subcommand("ensemble", std::string("Run scene files x seeds into a directory and summarise them; ") +
+                                         grt::ProcessGroup::build_description());
   const CLI::Option* member_option = add_ensemble_options(*ensemble, ensemble_options, member);
   grt::AnalyzeOptions analyze_options;
   double threshold = 0.0;

@@ -25,8 +25,8 @@ class ProcessGroup {
   /// it (a barrier).
   int max_over_ranks(int value) const;
 
-  /// "MPI" or "none": how this build spreads an ensemble.
-  static const char* transport();
+  /// How this build spreads an ensemble, for --help.
+  static const char* build_description();
 
  private:
   int rank_ = 0;

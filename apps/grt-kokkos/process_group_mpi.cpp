@@ -27,8 +27,8 @@ int ProcessGroup::max_over_ranks(int value) const {
   return largest;
 }
 
-const char* ProcessGroup::transport() {
-  return "MPI";
+const char* ProcessGroup::build_description() {
+  return "members spread over MPI ranks (built with MPI)";
 }
 
 }  // namespace grt

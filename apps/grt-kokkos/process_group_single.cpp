@@ -12,8 +12,8 @@ int ProcessGroup::max_over_ranks(int value) const {
   return value;
 }
 
-const char* ProcessGroup::transport() {
-  return "none";
+const char* ProcessGroup::build_description() {
+  return "members in turn (built without MPI)";
 }
 
 }  // namespace grt
