@@ -38,7 +38,7 @@ end_s = 0.004
 frame_interval_s = 0.002
 """
 BROKEN = TINY.replace("count = 150", "count = 150\npolydispersity = 2.0")  # refused by validation
-UNSTABLE = TINY.replace("end_s = 0.004", "end_s = 0.004\ndt_mode = \"fixed\"\ndt_s = 0.001")  # settling fails
+UNSTABLE = TINY.replace("end_s = 0.004", "end_s = 0.004\ndt_mode = \"fixed\"\ndt_s = 0.003")  # settling fails
 # The one dataset whose values differ between two runs of one scene: wall times
 # (docs/output-format.md, /stats/phase_wall_time_s).
 WALL_TIME_DATASETS = {"stats/phase_wall_time_s"}
