@@ -35,7 +35,9 @@
 //     0.001–0.006 d̄ with a fresh colouring each step, and 0.0015–0.009 d̄ with the kept colouring
 //     swept in an order shuffled afresh for each solve (shuffled_colours, seeded with the step
 //     number), which is what the sweeps do. Sweeping back and forth (symmetric Gauss–Seidel) was
-//     worse still.
+//     worse still. On a GPU each colour of each sweep is a launch; on a host space the whole
+//     solve is one parallel region, the threads meeting at a barrier after each colour
+//     (gauss_seidel_sweeps_in_one_region: the same updates in the same order, so the same bits).
 // At the end, both recompute the velocities from the impulses by the same gather, so the output
 // velocities are a fixed function of the impulses.
 //
@@ -260,30 +262,49 @@ void colour_order(const Contacts<Mem>& contacts, const ContactColouring<Mem>& co
       });
 }
 
+/// The constants of a Gauss–Seidel update.
+struct GaussSeidelConstants {
+  double inv_dt, recovery, omega, inv_omega;
+  explicit GaussSeidelConstants(const ProjectionSettings& s)
+      : inv_dt(1.0 / s.dt_s),
+        recovery(s.overlap_recovery),
+        omega(s.gauss_seidel_relaxation),
+        inv_omega(1.0 / s.gauss_seidel_relaxation) {}
+};
+
+/// The Gauss–Seidel update of contact p (in colour order) from the current velocities, which it
+/// corrects; folds the change into the sweep's maxima.
+template <class Mem>
+KOKKOS_INLINE_FUNCTION void gauss_seidel_update(const ColourOrderedContacts<Mem>& contacts, int p,
+                                                const typename Grains<Mem>::Scalar& inv_mass,
+                                                const typename Grains<Mem>::Vector& velocity,
+                                                const GaussSeidelConstants& k, double& largest_change,
+                                                double& largest_impulse, double& largest_correction) {
+  const double old = contacts.impulse(p);
+  const double updated = projected_impulse(contacts, velocity, old, p, k.inv_dt, k.recovery, k.omega);
+  contacts.impulse(p) = updated;
+  const double dx = (updated - old) * double(contacts.normal(p, 0));
+  const double dy = (updated - old) * double(contacts.normal(p, 1));
+  const int i = contacts.first(p), j = contacts.second(p);
+  velocity(i, 0) += Real(double(inv_mass(i)) * dx);
+  velocity(i, 1) += Real(double(inv_mass(i)) * dy);
+  if (!is_wall(j)) {
+    velocity(j, 0) -= Real(double(inv_mass(j)) * dx);
+    velocity(j, 1) -= Real(double(inv_mass(j)) * dy);
+  }
+  track_change(contacts, p, old, updated, k.inv_omega, largest_change, largest_impulse, largest_correction);
+}
+
 template <class ExecSpace, class Mem>
 SweepChange gauss_seidel_colour(const ColourOrderedContacts<Mem>& contacts, int begin, int end,
                                 const typename Grains<Mem>::Scalar& inv_mass,
                                 const typename Grains<Mem>::Vector& velocity, const ProjectionSettings& settings) {
-  const double inv_dt = 1.0 / settings.dt_s, recovery = settings.overlap_recovery;
-  const double omega = settings.gauss_seidel_relaxation, inv_omega = 1.0 / omega;
-  auto impulse = contacts.impulse;
+  const GaussSeidelConstants k(settings);
   SweepChange change;
   Kokkos::parallel_reduce(
       std::string("grt::project_contacts::gauss_seidel"), Kokkos::RangePolicy<ExecSpace>(begin, end),
       KOKKOS_LAMBDA(const int p, double& largest_change, double& largest_impulse, double& largest_correction) {
-        const double old = impulse(p);
-        const double updated = projected_impulse(contacts, velocity, old, p, inv_dt, recovery, omega);
-        impulse(p) = updated;
-        const double dx = (updated - old) * double(contacts.normal(p, 0));
-        const double dy = (updated - old) * double(contacts.normal(p, 1));
-        const int i = contacts.first(p), j = contacts.second(p);
-        velocity(i, 0) += Real(double(inv_mass(i)) * dx);
-        velocity(i, 1) += Real(double(inv_mass(i)) * dy);
-        if (!is_wall(j)) {
-          velocity(j, 0) -= Real(double(inv_mass(j)) * dx);
-          velocity(j, 1) -= Real(double(inv_mass(j)) * dy);
-        }
-        track_change(contacts, p, old, updated, inv_omega, largest_change, largest_impulse, largest_correction);
+        gauss_seidel_update(contacts, p, inv_mass, velocity, k, largest_change, largest_impulse, largest_correction);
       },
       Kokkos::Max<double>(change.largest_change), Kokkos::Max<double>(change.largest_impulse),
       Kokkos::Max<double>(change.largest_correction_mps));
@@ -296,11 +317,73 @@ SweepChange gauss_seidel_sweep(const ProjectionWorkspace<Mem>& workspace, const 
                                const typename Grains<Mem>::Vector& velocity, const ProjectionSettings& settings) {
   const auto& offset = workspace.colouring.colour_offset_host;
   SweepChange change;
-  for (const int k : colour_order) {
+  for (const int k : colour_order)
     change.include(
         gauss_seidel_colour<ExecSpace>(workspace.ordered, offset(k), offset(k + 1), inv_mass, velocity, settings));
-  }
   return change;
+}
+
+/// Enters a sweep's maxima into the report; whether to sweep again.
+inline bool record_sweep(ProjectionReport& report, const SweepChange& change, const ProjectionSettings& settings) {
+  ++report.iterations;
+  report.residual_m = change.largest_correction_mps * settings.dt_s;
+  report.relative_impulse_change = change.relative();
+  report.converged = report.residual_m <= settings.residual_tolerance_m;
+  if (!std::isfinite(report.residual_m)) return false;  // diverged (Jacobi with too large ω)
+  return !report.converged && report.iterations < settings.max_iterations;
+}
+
+/// Gauss–Seidel sweeps with a launch per colour and sweep: what a GPU runs.
+template <class ExecSpace, class Mem>
+void gauss_seidel_sweeps_per_colour(const ProjectionWorkspace<Mem>& workspace, const std::vector<int>& colour_order,
+                                    const typename Grains<Mem>::Scalar& inv_mass,
+                                    const typename Grains<Mem>::Vector& velocity, const ProjectionSettings& settings,
+                                    ProjectionReport& report) {
+  while (record_sweep(report, gauss_seidel_sweep<ExecSpace>(workspace, colour_order, inv_mass, velocity, settings),
+                      settings)) {
+  }
+}
+
+/// The same sweeps, the same updates in the same order (so the same bits), in one parallel region
+/// for a host space: one team of all threads goes colour by colour with a team barrier after each,
+/// and after each sweep every thread takes the maxima from the others' and decides alike whether
+/// to go on. On two threads a fork and join per colour and sweep (11 × 50 per step) cost as much
+/// as the sweeps of a small scene. Host only: it captures host containers by reference.
+template <class ExecSpace, class Mem>
+void gauss_seidel_sweeps_in_one_region(const ProjectionWorkspace<Mem>& workspace, const std::vector<int>& colour_order,
+                                       const typename Grains<Mem>::Scalar& inv_mass,
+                                       const typename Grains<Mem>::Vector& velocity, const ProjectionSettings& settings,
+                                       ProjectionReport& report) {
+  using Policy = Kokkos::TeamPolicy<ExecSpace>;
+  const auto& offset = workspace.colouring.colour_offset_host;
+  const auto& contacts = workspace.ordered;
+  const GaussSeidelConstants constants(settings);
+  const int team_size = ExecSpace().concurrency();
+  std::vector<SweepChange> by_thread(team_size);
+  ProjectionReport shared = report;
+  Kokkos::parallel_for(
+      "grt::project_contacts::gauss_seidel_region", Policy(1, team_size),
+      [&](const typename Policy::member_type& team) {
+        ProjectionReport mine = report;
+        for (bool again = true; again;) {
+          SweepChange change;
+          for (const int k : colour_order) {
+            Kokkos::parallel_for(Kokkos::TeamThreadRange(team, offset(k), offset(k + 1)), [&](const int p) {
+              gauss_seidel_update(contacts, p, inv_mass, velocity, constants, change.largest_change,
+                                  change.largest_impulse, change.largest_correction_mps);
+            });
+            team.team_barrier();
+          }
+          by_thread[team.team_rank()] = change;
+          team.team_barrier();
+          SweepChange all;
+          for (const SweepChange& other : by_thread) all.include(other);
+          again = record_sweep(mine, all, settings);
+          team.team_barrier();  // before the next sweep overwrites by_thread
+        }
+        if (team.team_rank() == 0) shared = mine;
+      });
+  report = shared;
 }
 
 template <class ExecSpace, class Mem>
@@ -343,17 +426,20 @@ ProjectionReport project_contacts(const Contacts<typename ExecSpace::memory_spac
 
   ProjectionReport report;
   report.converged = contacts.count == 0;
-  while (!report.converged && report.iterations < settings.max_iterations) {
-    const detail::SweepChange change =
-        gauss_seidel
-            ? detail::gauss_seidel_sweep<ExecSpace>(workspace, colour_order, inv_mass_per_kg, velocity_mps, settings)
-            : detail::jacobi_sweep<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns, velocity_mps,
-                                              settings);
-    ++report.iterations;
-    report.residual_m = change.largest_correction_mps * settings.dt_s;
-    report.relative_impulse_change = change.relative();
-    report.converged = report.residual_m <= settings.residual_tolerance_m;
-    if (!std::isfinite(report.residual_m)) break;  // diverged (Jacobi with too large ω)
+  if (report.converged || settings.max_iterations < 1) {
+    // nothing to solve
+  } else if (!gauss_seidel) {
+    while (detail::record_sweep(report,
+                                detail::jacobi_sweep<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps,
+                                                                impulse_Ns, velocity_mps, settings),
+                                settings)) {
+    }
+  } else if constexpr (Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename ExecSpace::memory_space>::accessible) {
+    detail::gauss_seidel_sweeps_in_one_region<ExecSpace>(workspace, colour_order, inv_mass_per_kg, velocity_mps,
+                                                         settings, report);
+  } else {
+    detail::gauss_seidel_sweeps_per_colour<ExecSpace>(workspace, colour_order, inv_mass_per_kg, velocity_mps, settings,
+                                                      report);
   }
   if (gauss_seidel) {
     detail::colour_order<ExecSpace>(contacts, workspace.colouring, workspace.ordered, impulse_Ns, false);

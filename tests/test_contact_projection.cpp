@@ -518,6 +518,50 @@ TYPED_TEST(ContactProjection, WarmStartFromTheSolutionConvergesAtOnce) {
   }
 }
 
+/// The Gauss–Seidel sweeps of project_contacts, one launch per colour or all in one region
+/// (`in_one_region`), from zero impulses on the contacts of `g`, capped at 40 sweeps.
+template <class Space>
+Solution gauss_seidel_sweeps(const HostGrains& g, const grt::DetectionSettings& b, bool in_one_region) {
+  using Mem = typename Space::memory_space;
+  const auto d = grt::test::detect<Space>(g, b);
+  auto s = settings(ProjectionScheme::coloured_gauss_seidel, 1e-12 * d_m, 40);
+  s.gauss_seidel_relaxation = 1.3;
+  s.colour_order_seed = 7;
+  grt::ImpulseView<Mem> impulse("impulse", d.contacts.count);
+  typename grt::Grains<Mem>::Vector velocity("velocity", g.size());
+  grt::ProjectionWorkspace<Mem> w;
+  grt::colour_contacts<Space>(d.contacts, w.colouring);
+  const auto order = grt::shuffled_colours(w.colouring.colour_count, s.colour_order_seed);
+  grt::detail::colour_order<Space>(d.contacts, w.colouring, w.ordered, impulse, true);
+  grt::apply_impulses<Space>(d.contacts, d.grains.inv_mass_per_kg, d.grains.velocity_mps, impulse, velocity);
+  grt::ProjectionReport report;
+  if (in_one_region)
+    grt::detail::gauss_seidel_sweeps_in_one_region<Space>(w, order, d.grains.inv_mass_per_kg, velocity, s, report);
+  else
+    grt::detail::gauss_seidel_sweeps_per_colour<Space>(w, order, d.grains.inv_mass_per_kg, velocity, s, report);
+  grt::detail::colour_order<Space>(d.contacts, w.colouring, w.ordered, impulse, false);
+  return collect(d, report, impulse, velocity);
+}
+
+// On a host space the sweeps run in one parallel region instead of a launch per colour: the same
+// updates in the same order, so the same bits, sweep count, residual and impulse change.
+TYPED_TEST(ContactProjection, GaussSeidelInOneRegionIsBitwiseTheSweepsPerColour) {
+  if constexpr (Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename TypeParam::memory_space>::accessible) {
+    const auto g = random_grains(3000, 0.01, 0.01, 21);
+    const auto per_colour = gauss_seidel_sweeps<TypeParam>(g, box(0.01, 0.01), false);
+    const auto one_region = gauss_seidel_sweeps<TypeParam>(g, box(0.01, 0.01), true);
+    ASSERT_GT(per_colour.contacts.key.size(), 1000u);
+    ASSERT_GT(per_colour.report.iterations, 10);
+    EXPECT_EQ(per_colour.report.iterations, one_region.report.iterations);
+    EXPECT_EQ(per_colour.report.converged, one_region.report.converged);
+    EXPECT_EQ(per_colour.report.residual_m, one_region.report.residual_m);
+    EXPECT_EQ(per_colour.report.relative_impulse_change, one_region.report.relative_impulse_change);
+    EXPECT_EQ(per_colour.impulse, one_region.impulse);
+    EXPECT_EQ(per_colour.vx, one_region.vx);
+    EXPECT_EQ(per_colour.vy, one_region.vy);
+  }
+}
+
 TEST(ContactProjectionDeterminism, SerialAndDefaultSpaceAgreeBitwise) {
   const auto g = random_grains(20000, 0.025, 0.025, 12);
   for (const auto scheme : both_schemes) {
