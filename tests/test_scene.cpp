@@ -81,7 +81,7 @@ TEST(Scene, KeysNotGivenTakeTheDocumentedDefaults) {
   EXPECT_EQ(scene.gas.grid_spacing_d, 2.5);
   EXPECT_EQ(scene.gravity.x_m_s2, 0.0);
   EXPECT_EQ(scene.gravity.y_m_s2, -9.81);
-  EXPECT_EQ(scene.time.max_displacement_d, 0.2);
+  EXPECT_EQ(scene.time.max_displacement_d, 0.1);
   EXPECT_EQ(scene.contacts.scheme, grt::ContactScheme::gauss_seidel);
   EXPECT_EQ(scene.pressure.method, grt::PressureMethod::mgcg);
   EXPECT_DOUBLE_EQ(grt::grid_spacing_m(scene), 0.35e-3);

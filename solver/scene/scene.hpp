@@ -79,7 +79,7 @@ struct Scene {
     double dt_s = 2e-5;               ///< the step (fixed) or the first step (adaptive)
     double dt_min_s = 1e-7;           ///< adaptive lower bound
     double dt_max_s = 1e-4;           ///< adaptive upper bound
-    double max_displacement_d = 0.2;  ///< adaptive: largest grain displacement per step
+    double max_displacement_d = 0.1;  ///< adaptive: largest grain displacement per step
     /// adaptive: steps in a row that a limit may hold Δt at dt_min_s before the run fails
     std::int64_t max_steps_at_dt_min = 1000;
   };
@@ -88,7 +88,7 @@ struct Scene {
     double relaxation = 1.0;           ///< factor on each impulse update
     double tolerance_d = 1e-5;         ///< natural residual × Δt of a sweep, in mean diameters
     std::int64_t max_iterations = 50;  ///< sweeps per step
-    double alert_distance_d = 0.4;     ///< contacts are pairs with gap below this
+    double alert_distance_d = 0.2;     ///< contacts are pairs with gap below this
     double overlap_recovery = 0.2;     ///< fraction of an overlap removed per step
     double max_overlap_d = 0.2;        ///< an overlap above this stops the run as failed
   };
