@@ -252,11 +252,11 @@ void list_by_colour(ContactColouring<Mem>& colouring, int count, int palette_col
       });
   Kokkos::parallel_for(
       "grt::colour_contacts::list", Policy(0, chunks), KOKKOS_LAMBDA(const int chunk) {
-        if (chunk == 0) palette_offset(palette_colours) = count;
         for (int c = chunk * listing_chunk; c < min_of(count, (chunk + 1) * listing_chunk); ++c)
           by_colour(cursor(colour(c) * chunks + chunk)++) = c;
       });
   Kokkos::deep_copy(colouring.palette_offset_host, colouring.palette_offset);
+  colouring.palette_offset_host(palette_colours) = count;
   number_used_colours<ExecSpace>(colouring, count, palette_colours);
 }
 

@@ -360,11 +360,10 @@ void gauss_seidel_sweeps_in_one_region(const ProjectionWorkspace<Mem>& workspace
   const GaussSeidelConstants constants(settings);
   const int team_size = ExecSpace().concurrency();
   std::vector<SweepChange> by_thread(team_size);
-  ProjectionReport shared = report;
   Kokkos::parallel_for(
       "grt::project_contacts::gauss_seidel_region", Policy(1, team_size),
       [&](const typename Policy::member_type& team) {
-        ProjectionReport mine = report;
+        ProjectionReport mine = report;  // every thread copies it before the first barrier
         for (bool again = true; again;) {
           SweepChange change;
           for (const int k : colour_order) {
@@ -381,9 +380,8 @@ void gauss_seidel_sweeps_in_one_region(const ProjectionWorkspace<Mem>& workspace
           again = record_sweep(mine, all, settings);
           team.team_barrier();  // before the next sweep overwrites by_thread
         }
-        if (team.team_rank() == 0) shared = mine;
+        if (team.team_rank() == 0) report = mine;  // the others copied it sweeps ago
       });
-  report = shared;
 }
 
 template <class ExecSpace, class Mem>
