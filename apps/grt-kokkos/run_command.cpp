@@ -219,8 +219,10 @@ class Run {
     stats.step = r.step;
     stats.time_s = r.time_s;
     stats.dt_s = r.dt_s;
+    stats.max_speed_mps = r.health.max_speed_mps;
     stats.contact_iterations = r.contacts.iterations;
     stats.contact_residual_m = r.contacts.residual_m;
+    stats.contact_gap_violation_m = r.contacts.max_gap_violation_m;
     stats.pressure_iterations = r.pressure.iterations;
     stats.pressure_residual = r.pressure.relative_residual;
     stats.max_overlap_m = r.max_overlap_m;

@@ -144,7 +144,8 @@ AnalysisRecord analysis_record(double time_s, std::int64_t step, const FrameAnal
 /// /stats rows not yet in the file, one vector per column.
 struct OutputFile::StatsColumns {
   std::vector<std::int64_t> step;
-  std::vector<double> time_s, dt_s, contact_residual_m, pressure_residual, max_overlap_m, gas_content_Pa_m2;
+  std::vector<double> time_s, dt_s, max_speed_mps, contact_residual_m, contact_gap_violation_m, pressure_residual,
+      max_overlap_m, gas_content_Pa_m2;
   std::vector<std::int32_t> contact_iterations, pressure_iterations;
   std::vector<double> phase_wall_time_s;  // rows × phases
 
@@ -240,9 +241,13 @@ void OutputFile::write_header(const OutputSetup& setup) {
   datasets.create<std::int64_t>("/stats/step", {}, "1", "time step number, (step)");
   datasets.create<double>("/stats/time_s", {}, "s", "simulated time at the end of the step, (step)");
   datasets.create<double>("/stats/dt_s", {}, "s", "time step, (step)");
+  datasets.create<double>("/stats/max_speed_mps", {}, "m/s",
+                          "speed of the fastest grain after the step, which bounds the next adaptive step, (step)");
   datasets.create<std::int32_t>("/stats/contact_iterations", {}, "1", "contact sweeps, (step)");
   datasets.create<double>("/stats/contact_residual_m", {}, "m",
                           "natural residual of the last contact sweep times the step: the largest gap error, (step)");
+  datasets.create<double>("/stats/contact_gap_violation_m", {}, "m",
+                          "largest overlap beyond its target that the contact solve left the step to make, (step)");
   datasets.create<std::int32_t>("/stats/pressure_iterations", {}, "1", "pressure solver iterations, (step)");
   datasets.create<double>("/stats/pressure_residual", {}, "1", "pressure solver residual, (step)");
   datasets.create<double>("/stats/max_overlap_m", {}, "m",
@@ -291,8 +296,10 @@ void OutputFile::append_step_stats(const StepStats& stats) {
   rows.step.push_back(stats.step);
   rows.time_s.push_back(stats.time_s);
   rows.dt_s.push_back(stats.dt_s);
+  rows.max_speed_mps.push_back(stats.max_speed_mps);
   rows.contact_iterations.push_back(stats.contact_iterations);
   rows.contact_residual_m.push_back(stats.contact_residual_m);
+  rows.contact_gap_violation_m.push_back(stats.contact_gap_violation_m);
   rows.pressure_iterations.push_back(stats.pressure_iterations);
   rows.pressure_residual.push_back(stats.pressure_residual);
   rows.max_overlap_m.push_back(stats.max_overlap_m);
@@ -312,8 +319,10 @@ void OutputFile::write_pending_stats() {
   datasets.append("/stats/step", rows.step.data(), count);
   datasets.append("/stats/time_s", rows.time_s.data(), count);
   datasets.append("/stats/dt_s", rows.dt_s.data(), count);
+  datasets.append("/stats/max_speed_mps", rows.max_speed_mps.data(), count);
   datasets.append("/stats/contact_iterations", rows.contact_iterations.data(), count);
   datasets.append("/stats/contact_residual_m", rows.contact_residual_m.data(), count);
+  datasets.append("/stats/contact_gap_violation_m", rows.contact_gap_violation_m.data(), count);
   datasets.append("/stats/pressure_iterations", rows.pressure_iterations.data(), count);
   datasets.append("/stats/pressure_residual", rows.pressure_residual.data(), count);
   datasets.append("/stats/max_overlap_m", rows.max_overlap_m.data(), count);

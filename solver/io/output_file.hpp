@@ -83,8 +83,10 @@ struct StepStats {
   std::int64_t step = 0;
   double time_s = 0.0;  ///< simulated time at the end of the step
   double dt_s = 0.0;
+  double max_speed_mps = 0.0;  ///< of the fastest grain after the step
   std::int32_t contact_iterations = 0;
-  double contact_residual_m = 0.0;  ///< natural residual × Δt of the last sweep (m)
+  double contact_residual_m = 0.0;       ///< natural residual × Δt of the last sweep (m)
+  double contact_gap_violation_m = 0.0;  ///< largest overlap beyond its target left by the solve (m)
   std::int32_t pressure_iterations = 0;
   double pressure_residual = 0.0;
   double max_overlap_m = 0.0;  ///< largest grain–grain or grain–wall overlap
