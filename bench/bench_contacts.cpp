@@ -25,6 +25,7 @@
 #include "kernels/contact_colouring.hpp"
 #include "kernels/contact_detection.hpp"
 #include "kernels/contact_projection.hpp"
+#include "kernels/contact_solver.hpp"
 
 namespace {
 
@@ -108,22 +109,31 @@ void BM_WarmStartImpulses(benchmark::State& state) {
 /// w, impulse read and written, and per member grain its velocity read and written and its
 /// inverse mass. Jacobi, per contact: the same with velocities only read; then per grain:
 /// offsets, free velocity, inverse mass, velocity written, and per incidence: code, impulse,
-/// normal.
+/// normal. APGD, per contact: the record, three impulses and two velocities per member; then the
+/// gather as Jacobi's, with two velocities more read per grain.
 double sweep_bytes(grt::ProjectionScheme scheme, const grt::Contacts<Mem>& contacts, double grains, double members) {
   const double record = 2 * sizeof(int) + 4 * sizeof(Real) + 2 * sizeof(double);
   if (scheme == grt::ProjectionScheme::coloured_gauss_seidel)
     return contacts.count * record + members * 5 * sizeof(Real);
+  if (scheme == grt::ProjectionScheme::apgd)
+    return contacts.count * (record + 2 * sizeof(double)) + members * 4 * sizeof(Real) +
+           grains * (sizeof(int) + 9 * sizeof(Real)) +
+           contacts.incident_count * (sizeof(int) + sizeof(double) + 2 * sizeof(Real));
   return contacts.count * record + members * 2 * sizeof(Real) + grains * (sizeof(int) + 5 * sizeof(Real)) +
          contacts.incident_count * (sizeof(int) + sizeof(double) + 2 * sizeof(Real));
 }
 
 /// Variants of the sweeps: 0 = Jacobi at the default ω = 0.5, 1 = Jacobi at ω = 0.7 (the
 /// fastest that converges on the first step: 0.8 diverges), 2 = coloured Gauss–Seidel, 3 = the
-/// same over-relaxed (projected SOR) at ω = 1.6, 4 = at ω = 1.3. Variant 5 is the reference:
+/// same over-relaxed (projected SOR) at ω = 1.6, 4 = at ω = 1.3, 5 = APGD (its sweeps are its
+/// iterations, each a pass over the contacts and a gather). Variant 6 is the reference:
 /// Gauss–Seidel to 1e-10 d̄.
+constexpr int reference_variant = 6;
 grt::ProjectionSettings sweep_settings(int variant, int tolerance_exponent) {
   grt::ProjectionSettings s;
-  s.scheme = variant >= 2 ? grt::ProjectionScheme::coloured_gauss_seidel : grt::ProjectionScheme::jacobi;
+  s.scheme = variant == 5   ? grt::ProjectionScheme::apgd
+             : variant >= 2 ? grt::ProjectionScheme::coloured_gauss_seidel
+                            : grt::ProjectionScheme::jacobi;
   if (variant == 1) s.jacobi_relaxation = 0.7;
   if (variant == 3) s.gauss_seidel_relaxation = 1.6;
   if (variant == 4) s.gauss_seidel_relaxation = 1.3;
@@ -134,7 +144,8 @@ grt::ProjectionSettings sweep_settings(int variant, int tolerance_exponent) {
 }
 
 const char* variant_name(int variant) {
-  const char* names[] = {"jacobi_w0.5", "jacobi_w0.7", "gauss_seidel", "gauss_seidel_w1.6", "gauss_seidel_w1.3"};
+  const char* names[] = {"jacobi_w0.5",       "jacobi_w0.7",       "gauss_seidel",
+                         "gauss_seidel_w1.6", "gauss_seidel_w1.3", "apgd"};
   return names[variant];
 }
 
@@ -158,10 +169,10 @@ SweepProblem resting_step(long grains) {
 }
 
 grt::ProjectionReport solve(SweepProblem& p, const grt::ProjectionSettings& settings,
-                            grt::ProjectionWorkspace<Mem>& workspace) {
+                            grt::ContactSolverWorkspace<Mem>& workspace) {
   Kokkos::deep_copy(p.impulse, p.start);
-  return grt::project_contacts<Space>(p.detected.contacts, p.detected.packing.grains.inv_mass_per_kg, p.free_velocity,
-                                      p.impulse, p.velocity, settings, workspace);
+  return grt::solve_contacts<Space>(p.detected.contacts, p.detected.packing.grains.inv_mass_per_kg, p.free_velocity,
+                                    p.impulse, p.velocity, settings, workspace);
 }
 
 /// x += Δt·v, and the next step's free velocity v + gΔt towards the top.
@@ -180,7 +191,7 @@ void advance(const grt::Grains<Mem>::Vector& position, const grt::Grains<Mem>::V
 /// detected again, and the impulses warm-started from the first step's.
 SweepProblem warm_started_second_step(long grains) {
   SweepProblem first = resting_step(grains);
-  grt::ProjectionWorkspace<Mem> workspace;
+  grt::ContactSolverWorkspace<Mem> workspace;
   solve(first, sweep_settings(2, 8), workspace);
   SweepProblem second = first;
   second.detected.contacts = grt::Contacts<Mem>();
@@ -230,7 +241,7 @@ double velocity_error_d(const grt::Grains<Mem>::Vector& velocity, const grt::Gra
 void run_sweeps(benchmark::State& state, SweepProblem& p) {
   const int variant = int(state.range(0));
   const auto settings = sweep_settings(variant, int(state.range(1)));
-  grt::ProjectionWorkspace<Mem> workspace;
+  grt::ContactSolverWorkspace<Mem> workspace;
   const auto report = solve(p, settings, workspace);  // untimed: the sweep count, and a warm-up
   const auto& contacts = p.detected.contacts;
   const double grains = double(p.detected.packing.grains.size());
@@ -238,8 +249,8 @@ void run_sweeps(benchmark::State& state, SweepProblem& p) {
   grt::Grains<Mem>::Vector solution("solution", p.velocity.extent(0));
   Kokkos::deep_copy(solution, p.velocity);
   if (grains < 1e6) {
-    grt::ProjectionWorkspace<Mem> reference_workspace;
-    solve(p, sweep_settings(5, 10), reference_workspace);
+    grt::ContactSolverWorkspace<Mem> reference_workspace;
+    solve(p, sweep_settings(reference_variant, 10), reference_workspace);
     state.counters["error_d"] = velocity_error_d(solution, p.velocity);
   }
   grt::bench::run_kernel(state, bytes, [&] { solve(p, settings, workspace); });
@@ -251,7 +262,7 @@ void run_sweeps(benchmark::State& state, SweepProblem& p) {
   state.counters["relative_change"] = report.relative_impulse_change;
   state.counters["gap_violation_m"] = report.max_gap_violation_m;
   if (settings.scheme == grt::ProjectionScheme::coloured_gauss_seidel)
-    state.counters["colours"] = workspace.colouring.colour_count;
+    state.counters["colours"] = workspace.sweeps.colouring.colour_count;
 }
 
 void BM_ContactSweeps(benchmark::State& state) {
@@ -274,7 +285,7 @@ void BM_ContactSweepsFalling(benchmark::State& state) {
 void cold_arguments(benchmark::internal::Benchmark* b) {
   for (long grains : {10000L, 100000L, 1000000L})
     for (int exponent : {3, 4, 5, 6})
-      for (int variant : {0, 1, 2, 3, 4})
+      for (int variant : {0, 1, 2, 3, 4, 5})
         if (grains < 1000000L || exponent <= 4) b->Args({variant, exponent, grains});
 }
 
@@ -282,7 +293,7 @@ void cold_arguments(benchmark::internal::Benchmark* b) {
 /// 1e4 grains only.
 void warm_arguments(benchmark::internal::Benchmark* b) {
   for (int exponent : {3, 4, 5, 6})
-    for (int variant : {0, 1, 2, 3, 4}) b->Args({variant, exponent, 10000L});
+    for (int variant : {0, 1, 2, 3, 4, 5}) b->Args({variant, exponent, 10000L});
 }
 
 }  // namespace

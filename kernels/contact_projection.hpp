@@ -75,7 +75,7 @@
 
 namespace grt {
 
-enum class ProjectionScheme { jacobi, coloured_gauss_seidel };
+enum class ProjectionScheme { jacobi, coloured_gauss_seidel, apgd };  ///< apgd: kernels/contact_apgd.hpp
 
 struct ProjectionSettings {
   ProjectionScheme scheme = ProjectionScheme::coloured_gauss_seidel;
@@ -147,8 +147,22 @@ void warm_start_impulses(const Contacts<typename ExecSpace::memory_space>& previ
   carry_over_by_key<ExecSpace>(previous, previous_impulse, contacts, impulse, 0.0, "contact_impulse");
 }
 
-/// velocity_i = free_velocity_i + inv_mass_i Σ_{c ∋ i} ±impulse_c n_c, summed in the grain's
-/// incidence order.
+/// The momentum Σ_{c ∋ g} ±impulse_c n_c that grain g's contacts give it (N·s), summed in the
+/// grain's incidence order.
+template <class Mem>
+KOKKOS_INLINE_FUNCTION void gather_impulses(const Contacts<Mem>& contacts, const ImpulseView<Mem>& impulse_Ns, int g,
+                                            double& px, double& py) {
+  px = 0.0, py = 0.0;
+  for (int p = contacts.incident_offset(g); p < contacts.incident_offset(g + 1); ++p) {
+    const int code = contacts.incident(p);
+    const int c = incident_contact(code);
+    const double signed_impulse = incident_sign(code) * impulse_Ns(c);
+    px += signed_impulse * double(contacts.normal(c, 0));
+    py += signed_impulse * double(contacts.normal(c, 1));
+  }
+}
+
+/// velocity_i = free_velocity_i + inv_mass_i Σ_{c ∋ i} ±impulse_c n_c (gather_impulses).
 template <class ExecSpace>
 void apply_impulses(const Contacts<typename ExecSpace::memory_space>& contacts,
                     const typename Grains<typename ExecSpace::memory_space>::Scalar& inv_mass_per_kg,
@@ -159,14 +173,8 @@ void apply_impulses(const Contacts<typename ExecSpace::memory_space>& contacts,
   Kokkos::parallel_for(
       "grt::apply_impulses", Kokkos::RangePolicy<ExecSpace>(0, free_velocity_mps.extent(0)),
       KOKKOS_LAMBDA(const int g) {
-        double px = 0.0, py = 0.0;
-        for (int p = k.incident_offset(g); p < k.incident_offset(g + 1); ++p) {
-          const int code = k.incident(p);
-          const int c = incident_contact(code);
-          const double signed_impulse = incident_sign(code) * impulse_Ns(c);
-          px += signed_impulse * double(k.normal(c, 0));
-          py += signed_impulse * double(k.normal(c, 1));
-        }
+        double px, py;
+        gather_impulses(k, impulse_Ns, g, px, py);
         velocity_mps(g, 0) = Real(double(free_velocity_mps(g, 0)) + double(inv_mass_per_kg(g)) * px);
         velocity_mps(g, 1) = Real(double(free_velocity_mps(g, 1)) + double(inv_mass_per_kg(g)) * py);
       });

@@ -15,24 +15,46 @@ namespace grt {
 
 inline constexpr std::size_t reduction_block_size = 1024;
 
-/// Sum of term(i) for i in [0, n), in a fixed order. `term` is a device-callable functor.
-template <class ExecSpace, class Term>
-double deterministic_sum(const char* label, std::size_t n, Term term) {
+/// Folds fold(i, acc) for i in [0, n) into an Acc, in a fixed order: each block of
+/// reduction_block_size entries from a default Acc, in parallel across blocks, then the blocks
+/// joined in block order on the host. For several sums and maxima in one pass. Acc is trivially
+/// copyable, its default value the identity of `void join(const Acc&)`; `fold` is device-callable.
+/// `block_values` is scratch, grown as needed (it may be reused from call to call).
+template <class ExecSpace, class Acc, class Fold>
+Acc deterministic_fold(const std::string& label, std::size_t n, Fold fold,
+                       Kokkos::View<Acc*, typename ExecSpace::memory_space>& block_values) {
   const std::size_t blocks = (n + reduction_block_size - 1) / reduction_block_size;
-  Kokkos::View<double*, typename ExecSpace::memory_space> block_sums(
-      Kokkos::view_alloc(std::string(label), Kokkos::WithoutInitializing), blocks);
+  if (block_values.extent(0) < blocks)
+    block_values = Kokkos::View<Acc*, typename ExecSpace::memory_space>(
+        Kokkos::view_alloc(label, Kokkos::WithoutInitializing), blocks);
+  auto values = block_values;
   Kokkos::parallel_for(
       label, Kokkos::RangePolicy<ExecSpace>(0, blocks), KOKKOS_LAMBDA(const std::size_t b) {
         const std::size_t begin = b * reduction_block_size;
         const std::size_t end = begin + reduction_block_size < n ? begin + reduction_block_size : n;
-        double s = 0.0;
-        for (std::size_t i = begin; i < end; ++i) s += term(i);
-        block_sums(b) = s;
+        Acc acc;
+        for (std::size_t i = begin; i < end; ++i) fold(i, acc);
+        values(b) = acc;
       });
-  auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), block_sums);
-  double total = 0.0;
-  for (std::size_t b = 0; b < blocks; ++b) total += host(b);
+  auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), block_values);
+  Acc total;
+  for (std::size_t b = 0; b < blocks; ++b) total.join(host(b));
   return total;
+}
+
+/// A sum as a deterministic_fold accumulator.
+struct SumOf {
+  double value = 0.0;
+  KOKKOS_INLINE_FUNCTION void join(const SumOf& other) { value += other.value; }
+};
+
+/// Sum of term(i) for i in [0, n), in a fixed order. `term` is a device-callable functor.
+template <class ExecSpace, class Term>
+double deterministic_sum(const char* label, std::size_t n, Term term) {
+  Kokkos::View<SumOf*, typename ExecSpace::memory_space> block_sums;
+  return deterministic_fold<ExecSpace>(
+             label, n, KOKKOS_LAMBDA(const std::size_t i, SumOf& acc) { acc.value += term(i); }, block_sums)
+      .value;
 }
 
 /// Dot product of two rank-1 Views of equal extent.

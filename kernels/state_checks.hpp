@@ -16,6 +16,20 @@ struct GrainHealth {
   double max_speed_mps = 0.0;
 };
 
+/// The largest |v_i| (m/s; 0 without grains).
+template <class ExecSpace>
+double max_speed_mps(const typename Grains<typename ExecSpace::memory_space>::Vector& v) {
+  double max_speed2 = 0.0;
+  Kokkos::parallel_reduce(
+      "grt::max_grain_speed", Kokkos::RangePolicy<ExecSpace>(0, v.extent(0)),
+      KOKKOS_LAMBDA(const int i, double& vmax) {
+        const double s2 = double(v(i, 0)) * v(i, 0) + double(v(i, 1)) * v(i, 1);
+        if (s2 > vmax) vmax = s2;
+      },
+      Kokkos::Max<double>(max_speed2));
+  return v.extent(0) > 0 ? math::sqrt(max_speed2) : 0.0;
+}
+
 template <class ExecSpace>
 GrainHealth check_grains(const Grains<typename ExecSpace::memory_space>& grains, double width_m, double height_m) {
   using Policy = Kokkos::RangePolicy<ExecSpace>;
@@ -41,15 +55,7 @@ GrainHealth check_grains(const Grains<typename ExecSpace::memory_space>& grains,
           ++out;
       },
       h.outside);
-  double max_speed2 = 0.0;
-  Kokkos::parallel_reduce(
-      "grt::max_grain_speed", Policy(0, n),
-      KOKKOS_LAMBDA(const int i, double& vmax) {
-        const double s2 = double(v(i, 0)) * v(i, 0) + double(v(i, 1)) * v(i, 1);
-        if (s2 > vmax) vmax = s2;
-      },
-      Kokkos::Max<double>(max_speed2));
-  h.max_speed_mps = n > 0 ? math::sqrt(max_speed2) : 0.0;
+  h.max_speed_mps = max_speed_mps<ExecSpace>(grains.velocity_mps);
   return h;
 }
 

@@ -15,6 +15,7 @@
 #include "backends.hpp"
 #include "contact_fixtures.hpp"
 #include "kernels/contact_projection.hpp"
+#include "kernels/contact_solver.hpp"
 #include "solver/model/grain_placement.hpp"
 
 namespace {
@@ -26,7 +27,8 @@ using grt::test::HostGrains;
 constexpr double gravity_mps2 = 9.81;
 constexpr double dt_s = 2e-5;
 constexpr double d_m = 140e-6;
-constexpr ProjectionScheme both_schemes[] = {ProjectionScheme::jacobi, ProjectionScheme::coloured_gauss_seidel};
+constexpr ProjectionScheme all_schemes[] = {ProjectionScheme::jacobi, ProjectionScheme::coloured_gauss_seidel,
+                                            ProjectionScheme::apgd};
 
 /// A residual tolerance relative to g Δt², the gap change that gravity alone makes in one step
 /// (the scale of the resting tests; moving grains scale it by their speed over g Δt).
@@ -81,9 +83,9 @@ Solution solve(const HostGrains& g, const grt::DetectionSettings& b, const grt::
   const auto d = grt::test::detect<Space>(g, b);
   grt::ImpulseView<Mem> impulse("impulse", d.contacts.count);
   typename grt::Grains<Mem>::Vector velocity("velocity", g.size());
-  grt::ProjectionWorkspace<Mem> workspace;
-  const auto report = grt::project_contacts<Space>(d.contacts, d.grains.inv_mass_per_kg, d.grains.velocity_mps, impulse,
-                                                   velocity, s, workspace);
+  grt::ContactSolverWorkspace<Mem> workspace;
+  const auto report = grt::solve_contacts<Space>(d.contacts, d.grains.inv_mass_per_kg, d.grains.velocity_mps, impulse,
+                                                 velocity, s, workspace);
   return collect(d, report, impulse, velocity);
 }
 
@@ -151,7 +153,7 @@ class ContactProjection : public ::testing::Test {
 TYPED_TEST_SUITE(ContactProjection, grt::test::ExecutionSpaces);
 
 TYPED_TEST(ContactProjection, GrainRestingOnTheFloorIsHeldByItsWeight) {
-  for (const auto scheme : both_schemes) {
+  for (const auto scheme : all_schemes) {
     const auto s = solve<TypeParam>(resting_on_floor(), box(1e-3, 1e-3), settings(scheme));
     const double weight_impulse = HostGrains::mass_kg(d_m) * gravity_mps2 * dt_s;
     EXPECT_NEAR(s.impulse_of(0, grt::wall_code(int(grt::Wall::bottom))), weight_impulse, 1e-12 * weight_impulse);
@@ -164,7 +166,7 @@ TYPED_TEST(ContactProjection, GrainInACornerStopsAgainstBothWalls) {
   const double push_mps = 0.01;
   HostGrains g;
   g.add(0.5 * d_m, 0.5 * d_m, d_m, -push_mps, -gravity_mps2 * dt_s);
-  for (const auto scheme : both_schemes) {
+  for (const auto scheme : all_schemes) {
     const auto s = solve<TypeParam>(g, box(1e-3, 1e-3), settings(scheme));
     const double m = HostGrains::mass_kg(d_m);
     EXPECT_NEAR(s.impulse_of(0, grt::wall_code(int(grt::Wall::left))), m * push_mps, 1e-12 * m * push_mps);
@@ -180,7 +182,7 @@ TYPED_TEST(ContactProjection, FallingGrainLandsExactlyAndLeavingGrainIsFree) {
   HostGrains g;
   g.add(0.3e-3, 0.5 * d_m + gap_m, d_m, 0.0, -fall_mps);
   g.add(0.7e-3, 0.5 * d_m + gap_m, d_m, 0.0, +fall_mps);
-  for (const auto scheme : both_schemes) {
+  for (const auto scheme : all_schemes) {
     const auto s = solve<TypeParam>(g, box(1e-3, 1e-3), settings(scheme));
     EXPECT_NEAR(s.vy[0], -gap_m / dt_s, 1e-12 * fall_mps);  // closes the gap, no overlap
     EXPECT_EQ(s.vy[1], fall_mps);
@@ -192,7 +194,7 @@ TYPED_TEST(ContactProjection, OverlapIsRemovedByTheRecoveryFractionPerStep) {
   const double overlap_m = 1e-3 * d_m;
   HostGrains g;
   g.add(0.5e-3, 0.5 * d_m - overlap_m, d_m);
-  for (const auto scheme : both_schemes) {
+  for (const auto scheme : all_schemes) {
     auto p = settings(scheme);
     p.overlap_recovery = 0.25;
     const auto s = solve<TypeParam>(g, box(1e-3, 1e-3), p);
@@ -214,7 +216,7 @@ TYPED_TEST(ContactProjection, HeadOnGrainsMeetPerfectlyInelastically) {
     const double momentum = m0 * v0 + m1 * v1;
     const double v0_after = (momentum + m1 * gap_m / dt_s) / (m0 + m1);
     const double v1_after = (momentum - m0 * gap_m / dt_s) / (m0 + m1);
-    for (const auto scheme : both_schemes) {
+    for (const auto scheme : all_schemes) {
       SCOPED_TRACE(gap_m);
       const auto s = solve<TypeParam>(g, box(1e-3, 1e-3), settings(scheme));
       EXPECT_NEAR(s.vx[0], v0_after, 1e-12 * v0);
@@ -240,7 +242,7 @@ TYPED_TEST(ContactProjection, ColumnOnTheFloorCarriesItsWeight) {
   const int grains = 12;
   const auto g = column(grains);
   const double weight_impulse = HostGrains::mass_kg(d_m) * gravity_mps2 * dt_s;
-  for (const auto scheme : both_schemes) {
+  for (const auto scheme : all_schemes) {
     const auto s = solve<TypeParam>(g, box(1e-3, 0.1), settings(scheme, 1e-13));
     ASSERT_TRUE(s.report.converged);
     // Stopping at a relative change of 1e-13 leaves an error of at most change·ρ/(1 − ρ), with
@@ -292,7 +294,7 @@ TYPED_TEST(ContactProjection, HexagonalPileSettlesWithoutOverlapOrEnergyGain) {
   grt::DetectionSettings b;
   const auto g = hexagonal_pile(10, 6, 1e-6, b);
   const double fall_m = gravity_mps2 * dt_s * dt_s;
-  for (const auto scheme : both_schemes) {
+  for (const auto scheme : all_schemes) {
     SCOPED_TRACE(int(scheme));
     // To 1e-6 of the fall of one step: well inside the overlap tolerance checked below.
     const auto s = solve<TypeParam>(g, b, settings(scheme, 1e-6));
@@ -355,7 +357,7 @@ void reference_velocities(const HostGrains& g, const HostContacts& k, std::vecto
 // Both schemes converge to the unique velocities of the reference, and satisfy the conditions.
 template <class Space>
 void expect_matches_reference(const HostGrains& g, const grt::DetectionSettings& b) {
-  for (const auto scheme : both_schemes) {
+  for (const auto scheme : all_schemes) {
     SCOPED_TRACE(int(scheme));
     const auto s = solve<Space>(g, b, settings(scheme, 1e-13 * random_speed_mps / (gravity_mps2 * dt_s)));
     EXPECT_TRUE(s.report.converged);
@@ -398,7 +400,7 @@ TYPED_TEST(ContactProjection, AdversarialContactSetsMatchSerialReference) {
 TYPED_TEST(ContactProjection, NoContactsLeavesTheFreeVelocities) {
   HostGrains g;
   g.add(0.5e-3, 0.5e-3, d_m, 0.3, -0.2);
-  for (const auto scheme : both_schemes) {
+  for (const auto scheme : all_schemes) {
     const auto s = solve<TypeParam>(g, box(1e-3, 1e-3), settings(scheme));
     EXPECT_EQ(s.report.iterations, 0);
     EXPECT_TRUE(s.report.converged);
@@ -502,16 +504,16 @@ TYPED_TEST(ContactWarmStart, CopiesImpulsesByKey) {
 TYPED_TEST(ContactProjection, WarmStartFromTheSolutionConvergesAtOnce) {
   using Mem = typename TypeParam::memory_space;
   const auto g = random_grains(300, 3e-3, 3e-3, 21);
-  for (const auto scheme : both_schemes) {
+  for (const auto scheme : all_schemes) {
     const auto d = grt::test::detect<TypeParam>(g, box(3e-3, 3e-3));
     grt::ImpulseView<Mem> impulse("impulse", d.contacts.count);
     typename grt::Grains<Mem>::Vector velocity("velocity", g.size());
-    grt::ProjectionWorkspace<Mem> workspace;
+    grt::ContactSolverWorkspace<Mem> workspace;
     const auto p = settings(scheme, 1e-8);
-    const auto cold = grt::project_contacts<TypeParam>(d.contacts, d.grains.inv_mass_per_kg, d.grains.velocity_mps,
-                                                       impulse, velocity, p, workspace);
-    const auto warm = grt::project_contacts<TypeParam>(d.contacts, d.grains.inv_mass_per_kg, d.grains.velocity_mps,
-                                                       impulse, velocity, p, workspace);
+    const auto cold = grt::solve_contacts<TypeParam>(d.contacts, d.grains.inv_mass_per_kg, d.grains.velocity_mps,
+                                                     impulse, velocity, p, workspace);
+    const auto warm = grt::solve_contacts<TypeParam>(d.contacts, d.grains.inv_mass_per_kg, d.grains.velocity_mps,
+                                                     impulse, velocity, p, workspace);
     EXPECT_GT(cold.iterations, 10);
     EXPECT_EQ(warm.iterations, 1);
     EXPECT_TRUE(warm.converged);
@@ -564,7 +566,7 @@ TYPED_TEST(ContactProjection, GaussSeidelInOneRegionIsBitwiseTheSweepsPerColour)
 
 TEST(ContactProjectionDeterminism, SerialAndDefaultSpaceAgreeBitwise) {
   const auto g = random_grains(20000, 0.025, 0.025, 12);
-  for (const auto scheme : both_schemes) {
+  for (const auto scheme : all_schemes) {
     const auto p = settings(scheme, 1e-9, 300);
     const auto a = solve<grt::test::SerialSpace>(g, box(0.025, 0.025), p);
     const auto b = solve<grt::test::DefaultSpace>(g, box(0.025, 0.025), p);

@@ -58,7 +58,8 @@ const grt::SimulationSnapshot& static_pile() {
   static const grt::SimulationSnapshot pile = [] {
     constexpr double rest_s = 0.2, quench_until_s = 0.16;
     constexpr int steps_between_quenches = 20;
-    grt::Simulation<Space> sim(grt::test::small_scene(), towards_top_wall(false), settled_grains());
+    grt::Simulation<Space> sim(grt::settling_scene(grt::test::small_scene()), towards_top_wall(false),
+                               settled_grains());
     while (sim.time_s() < rest_s) {
       for (int s = 0; s < steps_between_quenches; ++s) sim.advance();
       if (sim.time_s() < quench_until_s) sim.stop_grains();

@@ -81,8 +81,11 @@ TEST(Scene, KeysNotGivenTakeTheDocumentedDefaults) {
   EXPECT_EQ(scene.gas.grid_spacing_d, 2.5);
   EXPECT_EQ(scene.gravity.x_m_s2, 0.0);
   EXPECT_EQ(scene.gravity.y_m_s2, -9.81);
-  EXPECT_EQ(scene.time.max_displacement_d, 0.1);
-  EXPECT_EQ(scene.contacts.scheme, grt::ContactScheme::gauss_seidel);
+  EXPECT_EQ(scene.time.max_displacement_d, 0.2);
+  EXPECT_EQ(scene.contacts.alert_distance_d, 0.4);
+  EXPECT_EQ(scene.packing.max_displacement_d, 0.1);
+  EXPECT_EQ(scene.packing.alert_distance_d, 0.2);
+  EXPECT_EQ(scene.contacts.scheme, grt::ContactScheme::apgd);
   EXPECT_EQ(scene.pressure.method, grt::PressureMethod::mgcg);
   EXPECT_DOUBLE_EQ(grt::grid_spacing_m(scene), 0.35e-3);
 
@@ -325,8 +328,11 @@ grt::Scene random_scene(std::mt19937_64& rng) {
   s.time.dt_max_s = uniform(1e-5, 1e-3);
   s.time.dt_s = uniform(s.time.dt_min_s, s.time.dt_max_s);
   s.time.max_displacement_d = uniform(0.01, 1.0);
+  s.time.growth_max_violation_d = uniform(0, 1);
   s.time.max_steps_at_dt_min = integer(1, 100000);
-  s.contacts.scheme = coin() ? grt::ContactScheme::jacobi : grt::ContactScheme::gauss_seidel;
+  const grt::ContactScheme schemes[] = {grt::ContactScheme::gauss_seidel, grt::ContactScheme::jacobi,
+                                        grt::ContactScheme::apgd};
+  s.contacts.scheme = schemes[integer(0, 2)];
   s.contacts.relaxation = uniform(0.1, 1.9);
   s.contacts.tolerance_d = uniform(1e-8, 0.1);
   s.contacts.max_iterations = integer(1, 100000);
@@ -340,6 +346,8 @@ grt::Scene random_scene(std::mt19937_64& rng) {
   s.pressure.max_iterations = integer(1, 100000);
   s.packing.settled_kinetic_energy_mgd = uniform(1e-9, 1e-3);
   s.packing.max_time_s = uniform(0.01, 2.0);
+  s.packing.max_displacement_d = uniform(0.01, 1.0);
+  s.packing.alert_distance_d = uniform(0, 1);
   s.output.frame_interval_s = uniform(1e-4, 0.1);
   s.output.checkpoint_interval_s = coin() ? 0.0 : uniform(0, 1);
   s.analysis.enabled = coin();
@@ -373,6 +381,7 @@ void expect_identical(const grt::Scene& a, const grt::Scene& b) {
   EXPECT_EQ(a.time.dt_min_s, b.time.dt_min_s);
   EXPECT_EQ(a.time.dt_max_s, b.time.dt_max_s);
   EXPECT_EQ(a.time.max_displacement_d, b.time.max_displacement_d);
+  EXPECT_EQ(a.time.growth_max_violation_d, b.time.growth_max_violation_d);
   EXPECT_EQ(a.time.max_steps_at_dt_min, b.time.max_steps_at_dt_min);
   EXPECT_EQ(a.contacts.scheme, b.contacts.scheme);
   EXPECT_EQ(a.contacts.relaxation, b.contacts.relaxation);
@@ -386,6 +395,8 @@ void expect_identical(const grt::Scene& a, const grt::Scene& b) {
   EXPECT_EQ(a.pressure.max_iterations, b.pressure.max_iterations);
   EXPECT_EQ(a.packing.settled_kinetic_energy_mgd, b.packing.settled_kinetic_energy_mgd);
   EXPECT_EQ(a.packing.max_time_s, b.packing.max_time_s);
+  EXPECT_EQ(a.packing.max_displacement_d, b.packing.max_displacement_d);
+  EXPECT_EQ(a.packing.alert_distance_d, b.packing.alert_distance_d);
   EXPECT_EQ(a.output.frame_interval_s, b.output.frame_interval_s);
   EXPECT_EQ(a.output.checkpoint_interval_s, b.output.checkpoint_interval_s);
   EXPECT_EQ(a.analysis.enabled, b.analysis.enabled);
@@ -419,7 +430,7 @@ TEST(Scene, ToTomlWritesEveryKey) {
     EXPECT_NE(text.find(line, at), std::string::npos) << key << " missing in\n" << text;
   }
   // A new key must be added to random_scene and expect_identical above, and to docs/scenes.md.
-  EXPECT_EQ(grt::scene_keys().size(), 41u);
+  EXPECT_EQ(grt::scene_keys().size(), 44u);
 }
 
 TEST(Scene, EqualityNoticesChanges) {

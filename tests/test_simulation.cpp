@@ -198,25 +198,35 @@ grt::SimulationSnapshot three_grains(const grt::Scene& scene, double speed_mps) 
 }  // namespace
 
 TEST(TimeStepControl, SaysWhichLimitHoldsTheStepAtItsFloor) {
-  const grt::Scene scene = small_scene();  // dt in [1e-7, 1e-4] s, 0.1 d per step
-  const grt::TimeStepControl control(scene.time, 140e-6);
+  const grt::Scene scene = small_scene();  // dt in [1e-7, 1e-4] s, 0.2 d per step
+  const double d_min = 140e-6;
+  const grt::TimeStepControl control(scene.time, d_min);
   const double dt_min = scene.time.dt_min_s;
-  // 0.1 · 140 µm at 300 m/s asks for 4.7e-8 s, below the floor.
-  const grt::NextStep fast = control.next_step(1e-5, 300.0, true);
+  const grt::ContactSolveSummary converged{true, 0.0};
+  // 0.2 · 140 µm at 600 m/s asks for 4.7e-8 s, below the floor.
+  const grt::NextStep fast = control.next_step(1e-5, {600.0, 600.0}, converged);
   EXPECT_EQ(fast.dt_s, dt_min);
   EXPECT_NE(fast.held_at_dt_min_by.find("displacement limit"), std::string::npos) << fast.held_at_dt_min_by;
-  // Unconverged contacts keep a step at the floor from growing.
-  const grt::NextStep stuck = control.next_step(dt_min, 0.01, false);
+  // A capped solve that leaves overlaps beyond time.growth_max_violation_d keeps a step at the
+  // floor from growing ...
+  const double violation_limit_m = scene.time.growth_max_violation_d * d_min;
+  const grt::NextStep stuck = control.next_step(dt_min, {0.01, 0.01}, {false, 2.0 * violation_limit_m});
   EXPECT_EQ(stuck.dt_s, dt_min);
   EXPECT_NE(stuck.held_at_dt_min_by.find("contacts.max_iterations"), std::string::npos) << stuck.held_at_dt_min_by;
-  // Converged, the step grows off the floor; slow grains leave it where the growth puts it.
-  EXPECT_EQ(control.next_step(dt_min, 0.01, true).dt_s, 1.25 * dt_min);
-  EXPECT_TRUE(control.next_step(dt_min, 0.01, true).held_at_dt_min_by.empty());
+  // ... one that leaves less lets it grow, as a converged one does; slow grains leave it where
+  // the growth puts it.
+  EXPECT_EQ(control.next_step(dt_min, {0.01, 0.01}, {false, 0.5 * violation_limit_m}).dt_s, 1.25 * dt_min);
+  EXPECT_EQ(control.next_step(dt_min, {0.01, 0.01}, converged).dt_s, 1.25 * dt_min);
+  EXPECT_TRUE(control.next_step(dt_min, {0.01, 0.01}, converged).held_at_dt_min_by.empty());
   // A scene whose floor is also its ceiling asks for that step; a fixed step is never held.
-  const grt::TimeStepControl pinned(small_scene({"time.dt_max_s=1e-7", "time.dt_s=1e-7"}).time, 140e-6);
-  EXPECT_TRUE(pinned.next_step(dt_min, 300.0, false).held_at_dt_min_by.empty());
-  const grt::TimeStepControl fixed(small_scene({"time.dt_mode=\"fixed\""}).time, 140e-6);
-  EXPECT_TRUE(fixed.next_step(2e-5, 300.0, false).held_at_dt_min_by.empty());
+  // A speed that grew in the step is extrapolated by that growth: tenfold in the step, the limit
+  // is that of ten times the speed.
+  EXPECT_DOUBLE_EQ(control.next_step(1e-5, {0.1, 1.0}, converged).dt_s, 0.2 * d_min / 10.0);
+  EXPECT_DOUBLE_EQ(control.next_step(1e-5, {1.0, 0.1}, converged).dt_s, std::min(1.25e-5, 0.2 * d_min / 0.1));
+  const grt::TimeStepControl pinned(small_scene({"time.dt_max_s=1e-7", "time.dt_s=1e-7"}).time, d_min);
+  EXPECT_TRUE(pinned.next_step(dt_min, {600.0, 600.0}, {false, 1.0}).held_at_dt_min_by.empty());
+  const grt::TimeStepControl fixed(small_scene({"time.dt_mode=\"fixed\""}).time, d_min);
+  EXPECT_TRUE(fixed.next_step(2e-5, {600.0, 600.0}, {false, 1.0}).held_at_dt_min_by.empty());
 }
 
 TEST(Simulation, AStepHeldAtItsFloorFailsAfterMaxStepsAtDtMinNamingTheLimitAndTheGrain) {

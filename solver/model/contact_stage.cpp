@@ -22,10 +22,10 @@ void ContactStage<ExecSpace>::detect(const Grains<Mem>& grains) {
   detect_contacts<ExecSpace>(grains, bins_, detection, current_);
   warm_start_impulses<ExecSpace>(previous_, previous_impulse_, current_, impulse_);
   if (previous_coloured_)
-    carry_over_by_key<ExecSpace>(previous_, workspace_.colouring.colour, current_, workspace_.start_colour, -1,
-                                 "contact_start_colour");
+    carry_over_by_key<ExecSpace>(previous_, workspace_.sweeps.colouring.colour, current_,
+                                 workspace_.sweeps.start_colour, -1, "contact_start_colour");
   else
-    workspace_.start_colour = {};
+    workspace_.sweeps.start_colour = {};
   previous_coloured_ = false;
 }
 
@@ -36,8 +36,8 @@ ProjectionReport ContactStage<ExecSpace>::project(const Grains<Mem>& grains,
   ProjectionSettings projection = settings_.projection;
   projection.dt_s = dt_s;
   projection.colour_order_seed = step;
-  const ProjectionReport report = project_contacts<ExecSpace>(current_, grains.inv_mass_per_kg, free_velocity_mps,
-                                                              impulse_, grains.velocity_mps, projection, workspace_);
+  const ProjectionReport report = solve_contacts<ExecSpace>(current_, grains.inv_mass_per_kg, free_velocity_mps,
+                                                            impulse_, grains.velocity_mps, projection, workspace_);
   previous_coloured_ = projection.scheme == ProjectionScheme::coloured_gauss_seidel;
   return report;
 }
@@ -75,7 +75,7 @@ ContactMemory ContactStage<ExecSpace>::memory() const {
   m.key.assign(keys.data(), keys.data() + n);
   m.impulse_Ns.assign(impulses.data(), impulses.data() + n);
   if (previous_coloured_) {
-    auto colours = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), workspace_.colouring.colour);
+    auto colours = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), workspace_.sweeps.colouring.colour);
     m.colour.assign(colours.data(), colours.data() + n);
   }
   return m;
@@ -98,10 +98,10 @@ void ContactStage<ExecSpace>::restore(const ContactMemory& memory) {
   Kokkos::deep_copy(impulse_, impulses);
   previous_coloured_ = !memory.colour.empty();
   if (!previous_coloured_) return;
-  workspace_.colouring.colour = typename ContactColouring<Mem>::IndexView("restored_contact_colour", n);
-  auto colours = Kokkos::create_mirror_view(workspace_.colouring.colour);
+  workspace_.sweeps.colouring.colour = typename ContactColouring<Mem>::IndexView("restored_contact_colour", n);
+  auto colours = Kokkos::create_mirror_view(workspace_.sweeps.colouring.colour);
   for (int c = 0; c < n; ++c) colours(c) = memory.colour[c];
-  Kokkos::deep_copy(workspace_.colouring.colour, colours);
+  Kokkos::deep_copy(workspace_.sweeps.colouring.colour, colours);
 }
 
 #define GRT_INSTANTIATE(Space) template class ContactStage<Space>;

@@ -1,6 +1,6 @@
 #pragma once
 // The contact half of the time step: bins → contacts (with warm-start impulses carried over by
-// contact key) → projected sweeps. Owns the bins, the contact lists of this step and the last,
+// contact key) → projected sweeps or APGD. Owns the bins, the contact lists of this step and the last,
 // and the impulses, so their storage is reused from step to step.
 
 #include <Kokkos_Core.hpp>
@@ -10,7 +10,7 @@
 
 #include "kernels/cell_binning.hpp"
 #include "kernels/contact_detection.hpp"
-#include "kernels/contact_projection.hpp"
+#include "kernels/contact_solver.hpp"
 #include "kernels/grains.hpp"
 
 namespace grt {
@@ -63,7 +63,7 @@ class ContactStage {
   CellBins<Mem> bins_;
   Contacts<Mem> current_, previous_;
   ImpulseView<Mem> impulse_, previous_impulse_;
-  ProjectionWorkspace<Mem> workspace_;
+  ContactSolverWorkspace<Mem> workspace_;
   /// workspace_.colouring.colour holds current_'s colours (after project() or restore()), for the
   /// next detect() to carry over
   bool previous_coloured_ = false;

@@ -24,7 +24,7 @@ PlacementRequest placement_request(const Scene& scene) {
   return r;
 }
 
-/// The scene for settling: no gas, gravity towards the top wall.
+/// The physics of the settling: no gas, gravity towards the top wall.
 SimulationPhysics settling_physics(const Scene& scene) {
   SimulationPhysics p;
   p.gas_enabled = false;
@@ -35,6 +35,14 @@ SimulationPhysics settling_physics(const Scene& scene) {
 
 }  // namespace
 
+Scene settling_scene(const Scene& scene) {
+  Scene s = scene;
+  s.time.max_displacement_d = scene.packing.max_displacement_d;
+  s.time.growth_max_violation_d = 0.0;
+  s.contacts.alert_distance_d = scene.packing.alert_distance_d;
+  return s;
+}
+
 template <class ExecSpace>
 PackingResult make_packing(const Scene& scene, const PackingProgress& progress,
                            const QuenchStart<ExecSpace>& quench_start, const SimulationSnapshot* quenching_from) {
@@ -43,9 +51,10 @@ PackingResult make_packing(const Scene& scene, const PackingProgress& progress,
   const double energy_unit_J = mean_mass_kg * g * scene.grains.diameter_m * double(resolved_grain_count(scene));
 
   std::mt19937_64 rng(scene.grains.seed);
+  const Scene settling = settling_scene(scene);
   Simulation<ExecSpace> sim = quenching_from
-                                  ? Simulation<ExecSpace>(scene, settling_physics(scene), *quenching_from)
-                                  : Simulation<ExecSpace>(scene, settling_physics(scene),
+                                  ? Simulation<ExecSpace>(settling, settling_physics(scene), *quenching_from)
+                                  : Simulation<ExecSpace>(settling, settling_physics(scene),
                                                           place_grains_on_lattice(placement_request(scene), rng));
   PackingResult result;
   const auto energy_mgd = [&] { return sim.kinetic_energy_J() / energy_unit_J; };

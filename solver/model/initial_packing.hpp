@@ -33,6 +33,13 @@ using PackingProgress = std::function<void(const StepReport& last_step, double e
 template <class ExecSpace>
 using QuenchStart = std::function<void(const Simulation<ExecSpace>& settling)>;
 
+/// The scene of the settling: its own step and contact alert distance ([packing]), and a step
+/// that grows only after converged contact solves. With the flow's larger steps and capped
+/// solves (every solve at 1e5 grains), the paper's packing settles loose and uneven
+/// (docs/validation.md §5.1), and a pile rested so creeps 3× more (StaticPile in
+/// tests/test_physics_checks.cpp); the flow from one packing does not depend on them.
+Scene settling_scene(const Scene& scene);
+
 /// Places and settles the grains of `scene` (seeded by grains.seed: reproducible). With
 /// `quenching_from`, a snapshot that `quench_start` was given, it continues from there, with
 /// the same result bit for bit as a settling that was not interrupted.

@@ -30,7 +30,15 @@ std::pair<double, double> diameter_range(const std::vector<T>& diameters) {
 }
 
 ProjectionScheme projection_scheme(ContactScheme scheme) {
-  return scheme == ContactScheme::jacobi ? ProjectionScheme::jacobi : ProjectionScheme::coloured_gauss_seidel;
+  switch (scheme) {
+    case ContactScheme::jacobi:
+      return ProjectionScheme::jacobi;
+    case ContactScheme::apgd:
+      return ProjectionScheme::apgd;
+    case ContactScheme::gauss_seidel:
+      break;
+  }
+  return ProjectionScheme::coloured_gauss_seidel;
 }
 
 template <class T>
@@ -44,7 +52,7 @@ ContactStageSettings contact_settings(const Scene& scene, const std::vector<T>& 
   s.projection.overlap_recovery = scene.contacts.overlap_recovery;
   s.projection.residual_tolerance_m = scene.contacts.tolerance_d * scene.grains.diameter_m;
   s.projection.max_iterations = int(scene.contacts.max_iterations);
-  // The scene's one relaxation factor belongs to the scheme it selects.
+  // The scene's one relaxation factor belongs to the scheme it selects (APGD has none).
   s.projection.jacobi_relaxation = scene.contacts.relaxation;
   s.projection.gauss_seidel_relaxation = scene.contacts.relaxation;
   return s;
@@ -177,6 +185,8 @@ StepReport Simulation<ExecSpace>::advance() {
   report.step = step_ + 1;
   report.dt_s = next_dt_s_;
   const double dt = next_dt_s_;
+  double speed_before_mps = 0.0;
+  timer_.time("checks", [&] { speed_before_mps = max_speed_mps<ExecSpace>(grains_.velocity_mps); });
   timer_.time("bins+contacts", [&] { contacts_.detect(grains_); });
   if (gas_) {
     report.gas_ran = true;
@@ -206,7 +216,8 @@ StepReport Simulation<ExecSpace>::advance() {
   report.time_s = time_s_;
   last_dt_s_ = dt;
   check(report);
-  const NextStep next = dt_control_.next_step(dt, report.health.max_speed_mps, report.contacts.converged);
+  const NextStep next = dt_control_.next_step(dt, {speed_before_mps, report.health.max_speed_mps},
+                                              {report.contacts.converged, report.contacts.max_gap_violation_m});
   next_dt_s_ = next.dt_s;
   report.next_dt_s = next_dt_s_;
   check_step_collapse(report, next.held_at_dt_min_by);

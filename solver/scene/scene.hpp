@@ -30,7 +30,7 @@ class SceneError : public std::runtime_error {
 };
 
 enum class TimeStepMode { fixed, adaptive };
-enum class ContactScheme { gauss_seidel, jacobi };
+enum class ContactScheme { gauss_seidel, jacobi, apgd };
 enum class PressureMethod { multigrid, mgcg, gauss_seidel, jacobi };
 
 std::string_view to_string(SolidFractionConversion value);
@@ -79,16 +79,18 @@ struct Scene {
     double dt_s = 2e-5;               ///< the step (fixed) or the first step (adaptive)
     double dt_min_s = 1e-7;           ///< adaptive lower bound
     double dt_max_s = 1e-4;           ///< adaptive upper bound
-    double max_displacement_d = 0.1;  ///< adaptive: largest grain displacement per step
+    double max_displacement_d = 0.2;  ///< adaptive: largest grain displacement per step
+    /// adaptive: a contact solve stopped at its cap lets the step grow if the overlap it leaves is below this
+    double growth_max_violation_d = 1e-3;
     /// adaptive: steps in a row that a limit may hold Δt at dt_min_s before the run fails
     std::int64_t max_steps_at_dt_min = 1000;
   };
   struct Contacts {
-    ContactScheme scheme = ContactScheme::gauss_seidel;
+    ContactScheme scheme = ContactScheme::apgd;
     double relaxation = 1.0;           ///< factor on each impulse update
     double tolerance_d = 1e-5;         ///< natural residual × Δt of a sweep, in mean diameters
-    std::int64_t max_iterations = 50;  ///< sweeps per step
-    double alert_distance_d = 0.2;     ///< contacts are pairs with gap below this
+    std::int64_t max_iterations = 40;  ///< sweeps (APGD: iterations) per step
+    double alert_distance_d = 0.4;     ///< contacts are pairs with gap below this
     double overlap_recovery = 0.2;     ///< fraction of an overlap removed per step
     double max_overlap_d = 0.2;        ///< an overlap above this stops the run as failed
   };
@@ -100,6 +102,8 @@ struct Scene {
   struct Packing {
     double settled_kinetic_energy_mgd = 0.02;  ///< at rest when a quench sets less than this × m̄|g|d̄ per grain moving
     double max_time_s = 0.15;                  ///< simulated settling time at most
+    double max_displacement_d = 0.1;           ///< time.max_displacement_d while settling
+    double alert_distance_d = 0.2;             ///< contacts.alert_distance_d while settling
   };
   struct Output {
     double frame_interval_s = 0.005;      ///< simulated time between output frames

@@ -62,8 +62,8 @@ struct EnumNames<TimeStepMode> {
 };
 template <>
 struct EnumNames<ContactScheme> {
-  static constexpr std::pair<ContactScheme, std::string_view> values[] = {{ContactScheme::gauss_seidel, "gauss_seidel"},
-                                                                          {ContactScheme::jacobi, "jacobi"}};
+  static constexpr std::pair<ContactScheme, std::string_view> values[] = {
+      {ContactScheme::gauss_seidel, "gauss_seidel"}, {ContactScheme::jacobi, "jacobi"}, {ContactScheme::apgd, "apgd"}};
 };
 template <>
 struct EnumNames<PressureMethod> {
@@ -121,6 +121,7 @@ void for_each_field(Visitor&& visit) {
   GRT_SCENE_FIELD(time.dt_min_s, positive);
   GRT_SCENE_FIELD(time.dt_max_s, positive);
   GRT_SCENE_FIELD(time.max_displacement_d, up_to_one);
+  GRT_SCENE_FIELD(time.growth_max_violation_d, closed_unit);
   GRT_SCENE_FIELD(time.max_steps_at_dt_min, at_least_one);
 
   GRT_SCENE_FIELD(contacts.scheme);
@@ -137,6 +138,8 @@ void for_each_field(Visitor&& visit) {
 
   GRT_SCENE_FIELD(packing.settled_kinetic_energy_mgd, positive);
   GRT_SCENE_FIELD(packing.max_time_s, positive);
+  GRT_SCENE_FIELD(packing.max_displacement_d, up_to_one);
+  GRT_SCENE_FIELD(packing.alert_distance_d, closed_unit);
 
   GRT_SCENE_FIELD(output.frame_interval_s, positive);
   GRT_SCENE_FIELD(output.checkpoint_interval_s, non_negative);

@@ -1,0 +1,226 @@
+#pragma once
+// Accelerated projected gradient descent (APGD) for the contact impulses: the problem of
+// kernels/contact_projection.hpp posed as the bound-constrained quadratic program
+//     min f(λ) = ½ λᵀAλ + bᵀλ over λ ≥ 0,   A = J M⁻¹ Jᵀ (the Delassus operator),
+//     b_c = g_c⁺/Δt + n_c·(v*_i − v*_j),
+// whose optimality conditions are the complementarity conditions there: ∇f(λ) = Aλ + b is the
+// vector of residual rates r_c(λ), so λ ≥ 0, r ≥ 0, λ·r = 0.
+//
+// Nesterov's accelerated projected gradient with a backtracking Lipschitz estimate and gradient
+// restart, as in Mazhar, Heyn, Negrut and Tasora, ACM TOG 34 (2015) (Project Chrono's APGD),
+// in the metric of D = diag(w_c), w_c = 1/m_i + 1/m_j, the diagonal of A:
+//     γ_{k+1} = max(0, y_k − D⁻¹ r(y_k) / L)
+//     L doubled until ½(γ_{k+1} − y_k)ᵀA(γ_{k+1} − y_k) ≤ ½ L ‖γ_{k+1} − y_k‖²_D, then × 0.9
+//     θ_{k+1} from θ_{k+1}² = (1 − θ_{k+1}) θ_k²,  β = θ_k (1 − θ_k) / (θ_k² + θ_{k+1})
+//     y_{k+1} = γ_{k+1} + β (γ_{k+1} − γ_k); restart (θ = 1, y = γ) when r(y_k)·(γ_{k+1} − γ_k) > 0.
+// f is quadratic, so the descent test is the exact curvature (γ − y)ᵀA(γ − y) = Σ_i m_i |v_i(γ) −
+// v_i(y)|², without the cancellation of comparing values of f. v(λ) = v* + M⁻¹Jᵀλ and r(λ) are
+// affine in λ, so v(y) and r(y) follow from v(γ_k) and v(γ_{k−1}) without a gather of their own:
+// an iteration is one pass over the contacts (the residual of γ_k, the step from y_k) and one
+// gather over the grains (v(γ_{k+1}) and the curvature). No colouring, no order: the same work on
+// a GPU as on a host, each pass a launch. Each solve starts from L = 1, the diagonal of D⁻¹A (its
+// largest eigenvalue is at most the largest contact count of a grain, so a few doublings reach
+// it); a solve depends only on the step's state, so a restart from a checkpoint repeats it.
+//
+// Convergence: the natural residual of γ_k in gap units, Δt·max_c |min(λ_c w_c, r_c)|, as the
+// sweeps measure it (with ω = 1); the solve stops at residual_tolerance_m or after max_iterations
+// passes, returning γ_k with v(γ_k) (APGD is not monotone: the last iterate, not the best).
+// Deterministic: the sums and maxima of a pass are taken over fixed blocks in a fixed order
+// (deterministic_fold); the gather is apply_impulses'.
+
+#include <Kokkos_Core.hpp>
+
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include "kernels/contact_detection.hpp"
+#include "kernels/contact_projection.hpp"
+#include "kernels/grains.hpp"
+#include "kernels/kokkos_compat.hpp"
+#include "kernels/reductions.hpp"
+
+namespace grt {
+namespace detail {
+
+/// The sums and maxima of an APGD pass over the contacts.
+struct ApgdContactPass {
+  double residual_mps = 0.0;     ///< max_c |min(λ_c w_c, r_c)| at γ_k
+  double largest_change = 0.0;   ///< max_c |γ_k − γ_{k−1}| (N·s)
+  double largest_impulse = 0.0;  ///< max_c γ_k (N·s)
+  double step_norm = 0.0;        ///< ‖γ_{k+1} − y_k‖²_D
+  double restart_test = 0.0;     ///< r(y_k)·(γ_{k+1} − γ_k)
+  KOKKOS_INLINE_FUNCTION void join(const ApgdContactPass& o) {
+    residual_mps = max_of(residual_mps, o.residual_mps);
+    largest_change = max_of(largest_change, o.largest_change);
+    largest_impulse = max_of(largest_impulse, o.largest_impulse);
+    step_norm += o.step_norm;
+    restart_test += o.restart_test;
+  }
+};
+
+}  // namespace detail
+
+/// The Views of an APGD solve, kept from step to step so that they are reused.
+template <class MemorySpace>
+struct ApgdWorkspace {
+  ImpulseView<MemorySpace> previous, next;                                ///< γ_{k−1}, γ_{k+1}
+  typename Grains<MemorySpace>::Vector previous_velocity, next_velocity;  ///< v(γ_{k−1}), v(γ_{k+1})
+  Kokkos::View<double*, MemorySpace> target_rate_mps;                     ///< g⁺_c / Δt
+  Kokkos::View<detail::ApgdContactPass*, MemorySpace> contact_blocks;
+  Kokkos::View<SumOf*, MemorySpace> grain_blocks;
+};
+
+namespace detail {
+
+/// The iterates of a solve: γ_{k−1}, γ_k, γ_{k+1} with v(γ_{k−1}), v(γ_k), v(γ_{k+1}), and the
+/// extrapolation y_k = (1 + β) γ_k − β γ_{k−1}.
+template <class Mem>
+struct ApgdIterates {
+  ImpulseView<Mem> previous, current, next;
+  typename Grains<Mem>::Vector previous_velocity, velocity, next_velocity;
+  double beta = 0.0;
+  void advance() {
+    std::swap(previous, current), std::swap(current, next);
+    std::swap(previous_velocity, velocity), std::swap(velocity, next_velocity);
+  }
+};
+
+/// The residual of γ_k and the projected step from y_k with 1/L, into it.next.
+template <class ExecSpace, class Mem>
+ApgdContactPass apgd_contact_pass(const Contacts<Mem>& contacts, const ApgdIterates<Mem>& it, double lipschitz,
+                                  ApgdWorkspace<Mem>& workspace) {
+  const auto k = contacts;
+  const auto rate = workspace.target_rate_mps;
+  const auto lam = it.current, lam_prev = it.previous, lam_next = it.next;
+  const auto vel = it.velocity, vel_prev = it.previous_velocity;
+  const double beta = it.beta, inv_lipschitz = 1.0 / lipschitz;
+  return deterministic_fold<ExecSpace>(
+      "grt::project_contacts::apgd_contacts", std::size_t(contacts.count),
+      KOKKOS_LAMBDA(const std::size_t c, ApgdContactPass& acc) {
+        const int i = k.first(c), j = k.second(c);
+        double ux = vel(i, 0), uy = vel(i, 1), px = vel_prev(i, 0), py = vel_prev(i, 1);
+        if (!is_wall(j)) ux -= vel(j, 0), uy -= vel(j, 1), px -= vel_prev(j, 0), py -= vel_prev(j, 1);
+        const double nx = double(k.normal(c, 0)), ny = double(k.normal(c, 1));
+        const double w = double(k.inv_mass_sum_per_kg(c));
+        const double r = rate(c) + (nx * ux + ny * uy), r_prev = rate(c) + (nx * px + ny * py);
+        const double l = lam(c), l_prev = lam_prev(c);
+        acc.residual_mps = max_of(acc.residual_mps, abs_of(min_of(l * w, r)));
+        acc.largest_change = max_of(acc.largest_change, abs_of(l - l_prev));
+        acc.largest_impulse = max_of(acc.largest_impulse, l);
+        const double y = (1.0 + beta) * l - beta * l_prev, r_y = (1.0 + beta) * r - beta * r_prev;
+        const double updated = max_of(0.0, y - r_y * inv_lipschitz / w);
+        lam_next(c) = updated;
+        acc.step_norm += w * (updated - y) * (updated - y);
+        acc.restart_test += r_y * (updated - l);
+      },
+      workspace.contact_blocks);
+}
+
+/// v(γ_{k+1}) into it.next_velocity; returns the curvature (γ_{k+1} − y_k)ᵀA(γ_{k+1} − y_k).
+template <class ExecSpace, class Mem>
+double apgd_grain_pass(const Contacts<Mem>& contacts, const typename Grains<Mem>::Scalar& inv_mass,
+                       const typename Grains<Mem>::Vector& free_velocity, const ApgdIterates<Mem>& it,
+                       ApgdWorkspace<Mem>& workspace) {
+  const auto k = contacts;
+  const auto lam_next = it.next;
+  const auto vel = it.velocity, vel_prev = it.previous_velocity, vel_next = it.next_velocity;
+  const double beta = it.beta;
+  return deterministic_fold<ExecSpace>(
+             "grt::project_contacts::apgd_grains", free_velocity.extent(0),
+             KOKKOS_LAMBDA(const std::size_t g, SumOf& acc) {
+               double px, py;
+               gather_impulses(k, lam_next, int(g), px, py);
+               const double inv_m = double(inv_mass(g));
+               vel_next(g, 0) = Real(double(free_velocity(g, 0)) + inv_m * px);
+               vel_next(g, 1) = Real(double(free_velocity(g, 1)) + inv_m * py);
+               const double dx = double(vel_next(g, 0)) - ((1.0 + beta) * vel(g, 0) - beta * vel_prev(g, 0));
+               const double dy = double(vel_next(g, 1)) - ((1.0 + beta) * vel(g, 1) - beta * vel_prev(g, 1));
+               acc.value += (dx * dx + dy * dy) / inv_m;
+             },
+             workspace.grain_blocks)
+      .value;
+}
+
+template <class ExecSpace, class Mem>
+void apgd_target_rates(const Contacts<Mem>& contacts, const ProjectionSettings& settings,
+                       ApgdWorkspace<Mem>& workspace) {
+  reserve_entries(workspace.target_rate_mps, contacts.count, "apgd_target_rate");
+  const double inv_dt = 1.0 / settings.dt_s, recovery = settings.overlap_recovery;
+  const auto gap = contacts.gap_m;
+  const auto rate = workspace.target_rate_mps;
+  Kokkos::parallel_for(
+      "grt::project_contacts::apgd_target_rates", Kokkos::RangePolicy<ExecSpace>(0, contacts.count),
+      KOKKOS_LAMBDA(const int c) { rate(c) = target_gap_m(gap(c), recovery) * inv_dt; });
+}
+
+/// Copies the first n rows of `from` into `to` unless they are the same View.
+template <class View>
+void copy_rows(const View& to, const View& from, int n) {
+  if (to.data() == from.data()) return;
+  const auto rows = std::make_pair(0, n);
+  if constexpr (View::rank == 1)
+    Kokkos::deep_copy(Kokkos::subview(to, rows), Kokkos::subview(from, rows));
+  else
+    Kokkos::deep_copy(Kokkos::subview(to, rows, Kokkos::ALL), Kokkos::subview(from, rows, Kokkos::ALL));
+}
+
+}  // namespace detail
+
+/// Solves for the impulses of `contacts` by APGD (in: the warm start, out: the solution; at
+/// least contacts.count entries) and writes v(λ) to `velocity_mps` (not the same View as
+/// `free_velocity_mps`). See the top of this header; the report is that of project_contacts,
+/// its iterations the passes over the contacts.
+template <class ExecSpace>
+ProjectionReport project_contacts_apgd(
+    const Contacts<typename ExecSpace::memory_space>& contacts,
+    const typename Grains<typename ExecSpace::memory_space>::Scalar& inv_mass_per_kg,
+    const typename Grains<typename ExecSpace::memory_space>::Vector& free_velocity_mps,
+    const ImpulseView<typename ExecSpace::memory_space>& impulse_Ns,
+    const typename Grains<typename ExecSpace::memory_space>::Vector& velocity_mps, const ProjectionSettings& settings,
+    ApgdWorkspace<typename ExecSpace::memory_space>& workspace) {
+  using Mem = typename ExecSpace::memory_space;
+  const int contact_count = contacts.count, grain_count = int(free_velocity_mps.extent(0));
+  apply_impulses<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns, velocity_mps);
+  ProjectionReport report;
+  report.converged = contact_count == 0;
+  if (report.converged || settings.max_iterations < 1) return report;
+
+  detail::reserve_entries(workspace.previous, contact_count, "apgd_previous_impulse");
+  detail::reserve_entries(workspace.next, contact_count, "apgd_next_impulse");
+  detail::reserve_entries(workspace.previous_velocity, grain_count, "apgd_previous_velocity");
+  detail::reserve_entries(workspace.next_velocity, grain_count, "apgd_next_velocity");
+  detail::apgd_target_rates<ExecSpace>(contacts, settings, workspace);
+  detail::copy_rows(workspace.previous, impulse_Ns, contact_count);  // γ_{−1} = γ_0: no momentum yet
+  detail::copy_rows(workspace.previous_velocity, velocity_mps, grain_count);
+  detail::ApgdIterates<Mem> it{workspace.previous,          impulse_Ns,   workspace.next,
+                               workspace.previous_velocity, velocity_mps, workspace.next_velocity};
+  double theta = 1.0, lipschitz = 1.0;
+  for (;;) {
+    const detail::ApgdContactPass pass = detail::apgd_contact_pass<ExecSpace>(contacts, it, lipschitz, workspace);
+    ++report.iterations;
+    report.residual_m = pass.residual_mps * settings.dt_s;
+    report.relative_impulse_change = pass.largest_impulse > 0.0 ? pass.largest_change / pass.largest_impulse : 0.0;
+    report.converged = report.residual_m <= settings.residual_tolerance_m;
+    if (report.converged || !std::isfinite(report.residual_m) || report.iterations >= settings.max_iterations) break;
+    const double curvature =
+        detail::apgd_grain_pass<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, it, workspace);
+    // 1 % above L·‖γ − y‖²_D: round-off in v(y) once the step is tiny must not double L.
+    if (curvature > 1.01 * lipschitz * pass.step_norm) {
+      lipschitz *= 2.0;
+      continue;  // the step from the same y_k with 1/(2L)
+    }
+    const bool restart = pass.restart_test > 0.0;
+    const double theta_next = restart ? 1.0 : 0.5 * (theta * std::sqrt(theta * theta + 4.0) - theta * theta);
+    it.beta = restart ? 0.0 : theta * (1.0 - theta) / (theta * theta + theta_next);
+    theta = theta_next;
+    it.advance();
+    lipschitz = max_of(1.0, 0.9 * lipschitz);
+  }
+  detail::copy_rows(impulse_Ns, it.current, contact_count);
+  detail::copy_rows(velocity_mps, it.velocity, grain_count);
+  report.max_gap_violation_m = detail::max_gap_violation_m<ExecSpace>(contacts, velocity_mps, settings);
+  return report;
+}
+
+}  // namespace grt
