@@ -29,8 +29,10 @@ import grt_runs
 import h5py
 import numpy as np
 from grt_plots import plt, save
+from matplotlib.ticker import LogLocator, NullFormatter, ScalarFormatter
 
 REFERENCE = {
+    "contacts.scheme": '"gauss_seidel"',
     "time.max_displacement_d": "0.05",
     "time.dt_max_s": "5e-5",
     "contacts.tolerance_d": "1e-6",
@@ -42,11 +44,12 @@ REFERENCE = {
 # setting of several keys joins them with "+" and their values with ",": the alert distance
 # must cover two grains each moving max_displacement_d towards each other.
 SWEEPS = [
-    ("time.max_displacement_d+contacts.alert_distance_d", ["0.4,0.8", "0.2,0.4", "0.1,0.2", "0.05,0.1"], "0.1,0.2"),
+    ("time.max_displacement_d+contacts.alert_distance_d", ["0.4,0.8", "0.2,0.4", "0.1,0.2", "0.05,0.1"], "0.2,0.4"),
     ("time.dt_max_s", ["4e-4", "2e-4", "1e-4", "5e-5"], "1e-4"),
-    ("contacts.tolerance_d", ["1e-2", "1e-3", "3e-4", "1e-4", "1e-5"], "1e-4"),
-    ("contacts.relaxation", ["1.0", "1.3", "1.6"], "1.0"),
-    ("contacts.max_iterations", ["20", "50", "200"], "50"),
+    ("contacts.tolerance_d", ["1e-3", "1e-4", "1e-5"], "1e-5"),
+    ("contacts.max_iterations", ["20", "30", "40", "60", "100"], "40"),
+    ("contacts.scheme+contacts.max_iterations+contacts.relaxation",
+     ['"apgd",40,1.0', '"gauss_seidel",50,1.0', '"gauss_seidel",40,1.0', '"gauss_seidel",50,1.6'], '"apgd",40,1.0'),
     ("pressure.tolerance", ["1e-3", "1e-5", "1e-8", "1e-11"], "1e-8"),
     ("gas.grid_spacing_d", ["4", "3", "2.5", "2", "1.5"], "2.5"),
 ]
@@ -90,6 +93,15 @@ class Measures:
         self.mean_k = np.asarray(self.mean_k)
 
 
+def solver_stats(path):
+    """Steps, mean contact iterations per step and the largest overlap (in d̄) of one run."""
+    with h5py.File(path, "r") as f:
+        d = float(f.attrs["grain_diameter_m"])
+        return dict(steps=int(f["stats/step"].shape[0]),
+                    iterations_per_step=round(float(np.mean(f["stats/contact_iterations"][...])), 1),
+                    max_overlap_d=round(float(np.max(f["stats/max_overlap_m"][...])) / d, 4))
+
+
 def relative_rms(t, values, t_ref, reference, window):
     """RMS of values/reference - 1 over the reference's times in [window), values interpolated."""
     keep = (t_ref >= window[0]) & (t_ref < window[1])
@@ -110,7 +122,7 @@ def plot(rows, noise, path):
                 ("error_k_late", r"$\langle k\rangle$ after it"), ("error_fall", "fall of the grains")]
     for ax, (measure, label) in zip(axes, measures):
         for setting in dict.fromkeys(r["setting"] for r in rows if r["setting"] not in ("reference", "seed")):
-            mine = sorted((r for r in rows if r["setting"] == setting), key=lambda r: float(r["value"].split()[0].split(",")[0]))
+            mine = sorted((r for r in rows if r["setting"] == setting), key=lambda r: r["cpu_s"])
             ax.plot([r["cpu_s"] for r in mine], [max(r[measure], 1e-5) for r in mine], "o-", label=setting)
             for r in mine:
                 ax.annotate(r["value"].replace(" (default)", "*"), (r["cpu_s"], max(r[measure], 1e-5)),
@@ -118,6 +130,10 @@ def plot(rows, noise, path):
         ax.axhline(noise[measure], color="grey", ls="--", lw=1, label="another packing seed")
         ax.set(xscale="log", yscale="log", xlabel="CPU time of the run, one thread (s)",
                ylabel="RMS relative error", title=label)
+        # A study may span less than a decade of CPU time: label 1, 2, 5 × 10^k, plainly.
+        ax.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+        ax.xaxis.set_major_formatter(ScalarFormatter())
+        ax.xaxis.set_minor_formatter(NullFormatter())
     axes[0].legend(fontsize=7)
     fig.suptitle("Built-in scene against a tight reference (* = default)")
     save(fig, path)
@@ -131,13 +147,17 @@ def main():
     parser.add_argument("--chaos-s", type=float, default=0.08,
                         help="time after which runs follow different fingers (s; the built-in scene's)")
     parser.add_argument("--plot", default=None, help="PNG path (default: <out-dir>/convergence.png)")
+    parser.add_argument("--only", nargs="+", default=None, metavar="SETTING",
+                        help="run only these sweeps (their setting, e.g. contacts.max_iterations), with the reference, "
+                             "the default and the other seed")
     args = parser.parse_args()
     os.makedirs(args.out_dir, exist_ok=True)
 
     packing = grt_runs.saved_packing(args.grt, {}, os.path.join(args.out_dir, "packing.h5"))
 
     cases = [("reference", "tight", dict(REFERENCE)), ("default", "default", {})]
-    for setting, values, default in SWEEPS:
+    sweeps = [sweep for sweep in SWEEPS if args.only is None or sweep[0] in args.only]
+    for setting, values, default in sweeps:
         cases += [(setting, value, settings_of(setting, value)) for value in values if value != default]
     results = {}
     for setting, value, settings in cases:
@@ -147,11 +167,11 @@ def main():
     reference = Measures(results[("reference", "tight")][0])
     rows = []
     for (setting, value), (path, cpu_s) in results.items():
-        rows.append(dict(setting=setting, value=value, cpu_s=round(cpu_s, 1),
+        rows.append(dict(setting=setting, value=value, cpu_s=round(cpu_s, 1), **solver_stats(path),
                          **errors(Measures(path, reference.grid), reference, args)))
     # The default run stands in each sweep at the default value.
     default_row = next(r for r in rows if r["setting"] == "default")
-    rows += [dict(default_row, setting=setting, value=default + " (default)") for setting, _, default in SWEEPS]
+    rows += [dict(default_row, setting=setting, value=default + " (default)") for setting, _, default in sweeps]
     rows = [r for r in rows if r["setting"] != "default"]
     rows.sort(key=lambda r: (r["setting"], r["cpu_s"]))
 
@@ -159,7 +179,8 @@ def main():
     seed_path, seed_cpu_s = run(args.grt, seed_packing, args.out_dir, "seed2", {"grains.seed": "2"})
     noise = errors(Measures(seed_path, reference.grid), Measures(results[("default", "default")][0], reference.grid),
                    args)
-    rows.append(dict(setting="seed", value="defaults, seed 2 against seed 1", cpu_s=round(seed_cpu_s, 1), **noise))
+    rows.append(dict(setting="seed", value="defaults, seed 2 against seed 1", cpu_s=round(seed_cpu_s, 1),
+                     **solver_stats(seed_path), **noise))
 
     table = os.path.join(args.out_dir, "convergence.csv")
     with open(table, "w", newline="") as f:
@@ -167,8 +188,8 @@ def main():
         writer.writeheader()
         writer.writerows(rows)
     for r in rows:
-        print(f"| {r['setting']} | {r['value']} | {r['cpu_s']} | {r['error_k_early']:.2g} | {r['error_k_late']:.2g} "
-              f"| {r['error_fall']:.2g} |")
+        print(f"| {r['setting']} | {r['value']} | {r['cpu_s']} | {r['steps']} | {r['iterations_per_step']} "
+              f"| {r['error_k_early']:.2g} | {r['error_k_late']:.2g} | {r['error_fall']:.2g} | {r['max_overlap_d']} |")
     plot(rows, noise, args.plot or os.path.join(args.out_dir, "convergence.png"))
 
 

@@ -66,9 +66,11 @@ std::string packing_path_for(const std::string& output_path) {
   return (fs::path(output_path).parent_path() / (stem_of(output_path) + "-packing.ckpt")).string();
 }
 
-/// The scene as far as the packing depends on it: the keys that settling does not read (the gas,
-/// the pressure solver, output, analysis, the end time) are set to their defaults.
-std::string packing_toml(Scene scene) {
+/// The scene as far as the packing depends on it: the settling's own (settling_scene: the flow's
+/// step and contact solver do not matter), with the keys that settling does not read (the gas,
+/// the pressure solver, output, analysis, the end time) set to their defaults.
+std::string packing_toml(const Scene& flow) {
+  Scene scene = settling_scene(flow);
   const Scene defaults;
   scene.gas = defaults.gas;
   scene.pressure = defaults.pressure;

@@ -13,6 +13,7 @@ namespace grt {
 namespace {
 
 constexpr int energy_check_interval = 20;  ///< steps between kinetic energy checks
+constexpr int settling_sweeps = 50;        ///< Gauss–Seidel sweeps per settling step
 
 PlacementRequest placement_request(const Scene& scene) {
   PlacementRequest r;
@@ -40,6 +41,9 @@ Scene settling_scene(const Scene& scene) {
   s.time.max_displacement_d = scene.packing.max_displacement_d;
   s.time.growth_max_violation_d = 0.0;
   s.contacts.alert_distance_d = scene.packing.alert_distance_d;
+  s.contacts.scheme = ContactScheme::gauss_seidel;
+  s.contacts.max_iterations = settling_sweeps;
+  s.contacts.relaxation = 1.0;
   return s;
 }
 
