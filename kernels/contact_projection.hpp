@@ -14,7 +14,8 @@
 //
 // The sweeps update one contact at a time as λ_c ← max(0, λ_c − ω r_c / w_c), w_c = 1/m_i +
 // 1/m_j, which with ω = 1 makes r_c = 0 exactly for that contact (or releases it); ω is a
-// relaxation factor per scheme. Two schemes:
+// relaxation factor per scheme. Two schemes here (a third, APGD, in kernels/contact_apgd.hpp, takes
+// the same settings and returns the same report; kernels/contact_solver.hpp picks one):
 //   - projected Jacobi: every contact is updated from the previous iterate's velocities, with the
 //     relaxation factor ω; then each grain recomputes its velocity by gathering its contacts'
 //     impulses (CSR by grain, in increasing contact index). Converges for ω < 2/k when no grain
@@ -82,7 +83,7 @@ struct ProjectionSettings {
   double dt_s = 0.0;
   double overlap_recovery = 0.2;         ///< fraction of an existing overlap removed per step, in (0, 1]
   double residual_tolerance_m = 1e-12;   ///< on the natural residual of a sweep, in gap units (m)
-  int max_iterations = 1000;             ///< sweeps at most
+  int max_iterations = 1000;             ///< sweeps (APGD: iterations) at most
   double jacobi_relaxation = 0.5;        ///< ω of projected Jacobi
   double gauss_seidel_relaxation = 1.0;  ///< ω of coloured Gauss–Seidel (projected SOR if ≠ 1)
   /// The order of the colours in this solve's Gauss–Seidel sweeps (shuffled_colours); a
