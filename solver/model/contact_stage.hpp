@@ -1,7 +1,7 @@
 #pragma once
 // The contact half of the time step: bins → contacts (with warm-start impulses carried over by
-// contact key) → projected sweeps or APGD. Owns the bins, the contact lists of this step and the last,
-// and the impulses, so their storage is reused from step to step.
+// contact key) → projected sweeps or APGD (solve_contacts). Owns the bins, the contact lists of
+// this step and the last, and the impulses, so their storage is reused from step to step.
 
 #include <Kokkos_Core.hpp>
 
@@ -64,7 +64,7 @@ class ContactStage {
   Contacts<Mem> current_, previous_;
   ImpulseView<Mem> impulse_, previous_impulse_;
   ContactSolverWorkspace<Mem> workspace_;
-  /// workspace_.colouring.colour holds current_'s colours (after project() or restore()), for the
+  /// workspace_.sweeps.colouring.colour holds current_'s colours (after project() or restore()), for the
   /// next detect() to carry over
   bool previous_coloured_ = false;
 };

@@ -148,6 +148,7 @@ Simulation<ExecSpace>::Simulation(const Scene& scene, const SimulationPhysics& p
   allocate_grains(s.diameter_m.size());
   from_host_rows(grains_.position_m, s.position_m);
   from_host_rows(grains_.velocity_mps, s.velocity_mps);
+  max_speed_mps_ = max_speed_mps<ExecSpace>(grains_.velocity_mps);
   from_host_rows(grains_.diameter_m, s.diameter_m);
   set_mass_properties<ExecSpace>(grains_, scene.grains.density_kg_m3);
   contacts_.restore(s.contacts);
@@ -185,8 +186,7 @@ StepReport Simulation<ExecSpace>::advance() {
   report.step = step_ + 1;
   report.dt_s = next_dt_s_;
   const double dt = next_dt_s_;
-  double speed_before_mps = 0.0;
-  timer_.time("checks", [&] { speed_before_mps = max_speed_mps<ExecSpace>(grains_.velocity_mps); });
+  const double speed_before_mps = max_speed_mps_;
   timer_.time("bins+contacts", [&] { contacts_.detect(grains_); });
   if (gas_) {
     report.gas_ran = true;
@@ -216,6 +216,7 @@ StepReport Simulation<ExecSpace>::advance() {
   report.time_s = time_s_;
   last_dt_s_ = dt;
   check(report);
+  max_speed_mps_ = report.health.max_speed_mps;
   const NextStep next = dt_control_.next_step(dt, {speed_before_mps, report.health.max_speed_mps},
                                               {report.contacts.converged, report.contacts.max_gap_violation_m});
   next_dt_s_ = next.dt_s;
@@ -269,6 +270,7 @@ double Simulation<ExecSpace>::kinetic_energy_J() const {
 template <class ExecSpace>
 void Simulation<ExecSpace>::stop_grains() {
   Kokkos::deep_copy(grains_.velocity_mps, Real(0));
+  max_speed_mps_ = 0.0;
 }
 
 template <class ExecSpace>

@@ -131,6 +131,9 @@ class Simulation {
   long step_ = 0;
   double time_s_ = 0.0, last_dt_s_ = 0.0, next_dt_s_ = 0.0;
   long steps_at_dt_min_ = 0;  ///< in a row, held there by a limit (not part of a snapshot)
+  /// The fastest grain's speed now: at the start of the next step, as the step control compares
+  /// it with the speed after (derived from the velocities, so not part of a snapshot either).
+  double max_speed_mps_ = 0.0;
 };
 
 }  // namespace grt
