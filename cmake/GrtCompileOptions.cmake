@@ -19,6 +19,24 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     $<$<BOOL:${GRT_WARNINGS_AS_ERRORS}>:-Werror>)
 endif()
 
+# The host's instruction set: for plain x86-64 (SSE2) GCC compiles the kernels' min, max and |x|
+# into data-dependent branches, which mispredict on contact data (the APGD contact pass ran
+# 1.4x slower). FMA contraction stays off, so results do not depend on the instruction set.
+# Not for CUDA builds, whose kernels nvcc compiles with its own options.
+set(GRT_HOST_ARCH "native" CACHE STRING "-march= value for host code (empty: the compiler's default target)")
+if(NOT "CUDA" IN_LIST Kokkos_DEVICES AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(grt_options INTERFACE -ffp-contract=off)
+  if(GRT_HOST_ARCH)
+    include(CheckCXXCompilerFlag)
+    check_cxx_compiler_flag("-march=${GRT_HOST_ARCH}" GRT_HOST_ARCH_SUPPORTED)
+    if(GRT_HOST_ARCH_SUPPORTED)
+      target_compile_options(grt_options INTERFACE -march=${GRT_HOST_ARCH})
+    else()
+      message(WARNING "the compiler rejects -march=${GRT_HOST_ARCH}: building for its default target")
+    endif()
+  endif()
+endif()
+
 if(GRT_SANITIZE)
   target_compile_options(grt_options INTERFACE -fsanitize=${GRT_SANITIZE} -fno-omit-frame-pointer)
   target_link_options(grt_options INTERFACE -fsanitize=${GRT_SANITIZE})

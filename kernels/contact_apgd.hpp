@@ -15,10 +15,10 @@
 //     y_{k+1} = γ_{k+1} + β (γ_{k+1} − γ_k); restart (θ = 1, y = γ) when r(y_k)·(γ_{k+1} − γ_k) > 0.
 // f is quadratic, so the descent test is the exact curvature (γ − y)ᵀA(γ − y) = Σ_i m_i |v_i(γ) −
 // v_i(y)|², without the cancellation of comparing values of f. v(λ) = v* + M⁻¹Jᵀλ and r(λ) are
-// affine in λ, so v(y) and r(y) follow from v(γ_k) and v(γ_{k−1}) without a gather of their own:
-// an iteration is one pass over the contacts (the residual of γ_k, the step from y_k) and one
-// gather over the grains (v(γ_{k+1}) and the curvature). No colouring, no order: the same work on
-// a GPU as on a host, each pass a launch. Each solve starts from L = 1, the diagonal of D⁻¹A (its
+// affine in λ, so v(y) and r(y) follow from v(γ_k), v(γ_{k−1}) and r(γ_{k−1}) without a gather of
+// their own: an iteration is one pass over the contacts (the residual of γ_k, kept for the next
+// pass, and the step from y_k) and one gather over the grains (v(γ_{k+1}) and the curvature). No colouring, no order:
+// the same work on a GPU as on a host, each pass a launch. Each solve starts from L = 1, the diagonal of D⁻¹A (its
 // largest eigenvalue is at most the largest contact count of a grain, so a few doublings reach
 // it); a solve depends only on the step's state, so a restart from a checkpoint repeats it.
 //
@@ -64,46 +64,53 @@ struct ApgdContactPass {
 /// The Views of an APGD solve, kept from step to step so that they are reused.
 template <class MemorySpace>
 struct ApgdWorkspace {
-  ImpulseView<MemorySpace> previous, next;                                ///< γ_{k−1}, γ_{k+1}
-  typename Grains<MemorySpace>::Vector previous_velocity, next_velocity;  ///< v(γ_{k−1}), v(γ_{k+1})
-  Kokkos::View<double*, MemorySpace> target_rate_mps;                     ///< g⁺_c / Δt
+  ImpulseView<MemorySpace> previous, next;                                           ///< γ_{k−1}, γ_{k+1}
+  typename Grains<MemorySpace>::Vector previous_velocity, next_velocity;             ///< v(γ_{k−1}), v(γ_{k+1})
+  Kokkos::View<double*, MemorySpace> target_rate_mps;                                ///< g⁺_c / Δt
+  Kokkos::View<double*, MemorySpace> residual_rate_mps, previous_residual_rate_mps;  ///< r(γ_k), r(γ_{k−1})
   Kokkos::View<detail::ApgdContactPass*, MemorySpace> contact_blocks;
   Kokkos::View<SumOf*, MemorySpace> grain_blocks;
 };
 
 namespace detail {
 
-/// The iterates of a solve: γ_{k−1}, γ_k, γ_{k+1} with v(γ_{k−1}), v(γ_k), v(γ_{k+1}), and the
-/// extrapolation y_k = (1 + β) γ_k − β γ_{k−1}.
+/// The iterates of a solve: γ_{k−1}, γ_k, γ_{k+1} with v(γ_{k−1}), v(γ_k), v(γ_{k+1}), r(γ_{k−1})
+/// and r(γ_k) (written by the pass over γ_k), and the extrapolation y_k = (1 + β) γ_k − β γ_{k−1}.
 template <class Mem>
 struct ApgdIterates {
   ImpulseView<Mem> previous, current, next;
   typename Grains<Mem>::Vector previous_velocity, velocity, next_velocity;
+  Kokkos::View<double*, Mem> previous_rate, rate;
   double beta = 0.0;
   void advance() {
     std::swap(previous, current), std::swap(current, next);
     std::swap(previous_velocity, velocity), std::swap(velocity, next_velocity);
+    std::swap(previous_rate, rate);
   }
 };
 
-/// The residual of γ_k and the projected step from y_k with 1/L, into it.next.
+/// The residual of γ_k (r(γ_k) into it.rate) and the projected step from y_k with 1/L, into
+/// it.next. it.previous_rate is read only if β ≠ 0 (it is unset in a solve's first pass).
 template <class ExecSpace, class Mem>
 ApgdContactPass apgd_contact_pass(const Contacts<Mem>& contacts, const ApgdIterates<Mem>& it, double lipschitz,
                                   ApgdWorkspace<Mem>& workspace) {
   const auto k = contacts;
-  const auto rate = workspace.target_rate_mps;
+  const auto target_rate = workspace.target_rate_mps;
+  const auto rate_out = it.rate, rate_prev = it.previous_rate;
   const auto lam = it.current, lam_prev = it.previous, lam_next = it.next;
-  const auto vel = it.velocity, vel_prev = it.previous_velocity;
+  const auto vel = it.velocity;
   const double beta = it.beta, inv_lipschitz = 1.0 / lipschitz;
   return deterministic_fold<ExecSpace>(
       "grt::project_contacts::apgd_contacts", std::size_t(contacts.count),
       KOKKOS_LAMBDA(const std::size_t c, ApgdContactPass& acc) {
         const int i = k.first(c), j = k.second(c);
-        double ux = vel(i, 0), uy = vel(i, 1), px = vel_prev(i, 0), py = vel_prev(i, 1);
-        if (!is_wall(j)) ux -= vel(j, 0), uy -= vel(j, 1), px -= vel_prev(j, 0), py -= vel_prev(j, 1);
+        double ux = vel(i, 0), uy = vel(i, 1);
+        if (!is_wall(j)) ux -= vel(j, 0), uy -= vel(j, 1);
         const double nx = double(k.normal(c, 0)), ny = double(k.normal(c, 1));
         const double w = double(k.inv_mass_sum_per_kg(c));
-        const double r = rate(c) + (nx * ux + ny * uy), r_prev = rate(c) + (nx * px + ny * py);
+        const double r = target_rate(c) + (nx * ux + ny * uy);
+        rate_out(c) = r;
+        const double r_prev = beta != 0.0 ? rate_prev(c) : r;
         const double l = lam(c), l_prev = lam_prev(c);
         acc.residual_mps = max_of(acc.residual_mps, abs_of(min_of(l * w, r)));
         acc.largest_change = max_of(acc.largest_change, abs_of(l - l_prev));
@@ -190,11 +197,19 @@ ProjectionReport project_contacts_apgd(
   detail::reserve_entries(workspace.next, contact_count, "apgd_next_impulse");
   detail::reserve_entries(workspace.previous_velocity, grain_count, "apgd_previous_velocity");
   detail::reserve_entries(workspace.next_velocity, grain_count, "apgd_next_velocity");
+  detail::reserve_entries(workspace.residual_rate_mps, contact_count, "apgd_residual_rate");
+  detail::reserve_entries(workspace.previous_residual_rate_mps, contact_count, "apgd_previous_residual_rate");
   detail::apgd_target_rates<ExecSpace>(contacts, settings, workspace);
   detail::copy_rows(workspace.previous, impulse_Ns, contact_count);  // γ_{−1} = γ_0: no momentum yet
   detail::copy_rows(workspace.previous_velocity, velocity_mps, grain_count);
-  detail::ApgdIterates<Mem> it{workspace.previous,          impulse_Ns,   workspace.next,
-                               workspace.previous_velocity, velocity_mps, workspace.next_velocity};
+  detail::ApgdIterates<Mem> it{workspace.previous,
+                               impulse_Ns,
+                               workspace.next,
+                               workspace.previous_velocity,
+                               velocity_mps,
+                               workspace.next_velocity,
+                               workspace.previous_residual_rate_mps,
+                               workspace.residual_rate_mps};
   double theta = 1.0, lipschitz = 1.0;
   for (;;) {
     const detail::ApgdContactPass pass = detail::apgd_contact_pass<ExecSpace>(contacts, it, lipschitz, workspace);

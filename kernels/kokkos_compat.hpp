@@ -4,6 +4,8 @@
 
 #include <Kokkos_Core.hpp>
 
+#include <type_traits>
+
 #include "kernels/types/math_constants.hpp"
 
 namespace grt {
@@ -29,9 +31,14 @@ KOKKOS_INLINE_FUNCTION constexpr T clamp_to(T x, T lo, T hi) {
   return x < lo ? lo : (hi < x ? hi : x);
 }
 
+/// |x|; for floating-point x by clearing the sign bit, which compilers do not turn into a
+/// data-dependent branch (as they may the comparison).
 template <class T>
-KOKKOS_INLINE_FUNCTION constexpr T abs_of(T x) {
-  return x < T(0) ? -x : x;
+KOKKOS_INLINE_FUNCTION T abs_of(T x) {
+  if constexpr (std::is_floating_point_v<T>)
+    return math::fabs(x);
+  else
+    return x < T(0) ? -x : x;
 }
 
 }  // namespace grt
