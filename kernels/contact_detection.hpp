@@ -29,7 +29,9 @@
 //
 // Deterministic: count per grain → scan → fill. Every grain visits its 3×3 block in a fixed
 // order (rows, then columns, then grains by index) and sorts its own short lists, so every
-// View is unique, whatever the thread count. No atomics.
+// View is unique, whatever the thread count. No atomics. The counting pass keeps each grain's
+// first neighbours in contact (DetectionWorkspace), so that the filling passes search the block
+// again only for a grain with more of them than it keeps.
 
 #include <Kokkos_Core.hpp>
 
@@ -206,40 +208,74 @@ void carry_over_by_key(const Contacts<typename ExecSpace::memory_space>& previou
       });
 }
 
+/// What detect_contacts' counting pass leaves for its filling passes, kept between calls so that
+/// its storage is reused: each grain's neighbours in contact above it (j > i) and below it
+/// (j < i), in the order of the search, up to `capacity` of each; their counts may exceed it.
+template <class MemorySpace>
+struct DetectionWorkspace {
+  static constexpr int capacity = 8;               ///< a grain in a dense 2D packing has about six neighbours
+  Kokkos::View<int**, MemorySpace> above, below;   ///< [N][capacity]
+  Kokkos::View<int* [2], MemorySpace> near_count;  ///< (above, below) per grain
+};
+
 namespace detail {
+
+/// Calls visit(j) for every grain j > i (`above`) or j < i in contact with i: from the workspace
+/// if the counting pass kept them all, else by searching the block again, in the same order.
+template <class Mem, class Visit>
+KOKKOS_INLINE_FUNCTION void for_each_near_grain(const GrainGeometry<Mem>& geometry, const CellBins<Mem>& bins,
+                                                const DetectionWorkspace<Mem>& workspace, int i, bool above,
+                                                Visit&& visit) {
+  const int count = workspace.near_count(i, above ? 0 : 1);
+  if (count <= DetectionWorkspace<Mem>::capacity) {
+    for (int m = 0; m < count; ++m) visit(above ? workspace.above(i, m) : workspace.below(i, m));
+    return;
+  }
+  for_each_neighbour(bins, i, [&](const int j) {
+    if ((j > i) == above && geometry.pair_in_contact(i, j)) visit(j);
+  });
+}
 
 template <class ExecSpace, class Mem>
 void count_contacts(const GrainGeometry<Mem>& geometry, const CellBins<Mem>& bins, const Contacts<Mem>& contacts,
-                    int n) {
+                    const DetectionWorkspace<Mem>& workspace, int n) {
+  constexpr int capacity = DetectionWorkspace<Mem>::capacity;
   auto owned_offset = contacts.owned_offset;
   auto incident_offset = contacts.incident_offset;
+  auto w = workspace;
   Kokkos::parallel_for(
       "grt::detect_contacts::count", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(const int i) {
-        int owned = 0, all = 0;
+        int above = 0, below = 0, walls = 0;
         for_each_neighbour(bins, i, [&](const int j) {
-          if (geometry.pair_in_contact(i, j)) {
-            ++all;
-            if (j > i) ++owned;
+          if (!geometry.pair_in_contact(i, j)) return;
+          if (j > i) {
+            if (above < capacity) w.above(i, above) = j;
+            ++above;
+          } else {
+            if (below < capacity) w.below(i, below) = j;
+            ++below;
           }
         });
-        for (int w = 0; w < wall_count; ++w)
-          if (geometry.wall_in_contact(i, w)) ++owned, ++all;
-        owned_offset(i + 1) = owned;
-        incident_offset(i + 1) = all;
+        for (int wall = 0; wall < wall_count; ++wall)
+          if (geometry.wall_in_contact(i, wall)) ++walls;
+        w.near_count(i, 0) = above;
+        w.near_count(i, 1) = below;
+        owned_offset(i + 1) = above + walls;
+        incident_offset(i + 1) = above + below + walls;
       });
 }
 
 template <class ExecSpace, class Mem>
 void fill_owned_contacts(const GrainGeometry<Mem>& geometry, const CellBins<Mem>& bins,
-                         const typename Grains<Mem>::Scalar& inv_mass, const Contacts<Mem>& contacts, int n) {
+                         const typename Grains<Mem>::Scalar& inv_mass, const Contacts<Mem>& contacts,
+                         const DetectionWorkspace<Mem>& workspace, int n) {
   auto k = contacts;
+  auto w = workspace;
   Kokkos::parallel_for(
       "grt::detect_contacts::fill", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(const int i) {
         const int begin = k.owned_offset(i);
         int c = begin;
-        for_each_neighbour(bins, i, [&](const int j) {
-          if (j > i && geometry.pair_in_contact(i, j)) k.second(c++) = j;
-        });
+        for_each_near_grain(geometry, bins, w, i, true, [&](const int j) { k.second(c++) = j; });
         insertion_sort(k.second, begin, c, [](const int j) { return j; });
         for (int w = 0; w < wall_count; ++w)
           if (geometry.wall_in_contact(i, w)) k.second(c++) = wall_code(w);
@@ -260,15 +296,15 @@ void fill_owned_contacts(const GrainGeometry<Mem>& geometry, const CellBins<Mem>
 /// index (= by j), then its own contacts, which come later in key order.
 template <class ExecSpace, class Mem>
 void fill_incidence(const GrainGeometry<Mem>& geometry, const CellBins<Mem>& bins, const Contacts<Mem>& contacts,
-                    int n) {
+                    const DetectionWorkspace<Mem>& workspace, int n) {
   auto k = contacts;
+  auto w = workspace;
   Kokkos::parallel_for(
       "grt::detect_contacts::incidence", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(const int g) {
         const int begin = k.incident_offset(g);
         int p = begin;
-        for_each_neighbour(bins, g, [&](const int j) {
-          if (j < g && geometry.pair_in_contact(j, g))
-            k.incident(p++) = -1 - find_key(k.key, k.owned_offset(j), k.owned_offset(j + 1), contact_key(j, g));
+        for_each_near_grain(geometry, bins, w, g, false, [&](const int j) {
+          k.incident(p++) = -1 - find_key(k.key, k.owned_offset(j), k.owned_offset(j + 1), contact_key(j, g));
         });
         insertion_sort(k.incident, begin, p, [](const int code) { return incident_contact(code); });
         for (int c = k.owned_offset(g); c < k.owned_offset(g + 1); ++c) k.incident(p++) = c;
@@ -278,11 +314,12 @@ void fill_incidence(const GrainGeometry<Mem>& geometry, const CellBins<Mem>& bin
 }  // namespace detail
 
 /// Detects the contacts of `grains` binned in `bins` (see the precondition above) into
-/// `contacts`, reusing its Views where they are large enough.
+/// `contacts`, reusing its Views and those of `workspace` where they are large enough.
 template <class ExecSpace>
 void detect_contacts(const Grains<typename ExecSpace::memory_space>& grains,
                      const CellBins<typename ExecSpace::memory_space>& bins, const DetectionSettings& settings,
-                     Contacts<typename ExecSpace::memory_space>& contacts) {
+                     Contacts<typename ExecSpace::memory_space>& contacts,
+                     DetectionWorkspace<typename ExecSpace::memory_space>& workspace) {
   using Mem = typename ExecSpace::memory_space;
   const int n = int(grains.size());
   const GrainGeometry<Mem> geometry{grains.position_m, grains.diameter_m, settings.width_m, settings.height_m,
@@ -292,7 +329,16 @@ void detect_contacts(const Grains<typename ExecSpace::memory_space>& grains,
     contacts.owned_offset = typename Contacts<Mem>::IndexView("contact_owned_offset", n + 1);
     contacts.incident_offset = typename Contacts<Mem>::IndexView("contact_incident_offset", n + 1);
   }
-  detail::count_contacts<ExecSpace>(geometry, bins, contacts, n);
+  if (int(workspace.near_count.extent(0)) != n) {
+    constexpr int capacity = DetectionWorkspace<Mem>::capacity;
+    workspace.above =
+        Kokkos::View<int**, Mem>(Kokkos::view_alloc("detection_above", Kokkos::WithoutInitializing), n, capacity);
+    workspace.below =
+        Kokkos::View<int**, Mem>(Kokkos::view_alloc("detection_below", Kokkos::WithoutInitializing), n, capacity);
+    workspace.near_count =
+        Kokkos::View<int* [2], Mem>(Kokkos::view_alloc("detection_near_count", Kokkos::WithoutInitializing), n);
+  }
+  detail::count_contacts<ExecSpace>(geometry, bins, contacts, workspace, n);
   contacts.count = counts_to_offsets<ExecSpace>(contacts.owned_offset);
   contacts.incident_count = counts_to_offsets<ExecSpace>(contacts.incident_offset);
 
@@ -303,8 +349,17 @@ void detect_contacts(const Grains<typename ExecSpace::memory_space>& grains,
   detail::reserve_entries(contacts.gap_m, contacts.count, "contact_gap");
   detail::reserve_entries(contacts.inv_mass_sum_per_kg, contacts.count, "contact_inv_mass_sum");
   detail::reserve_entries(contacts.incident, contacts.incident_count, "contact_incident");
-  detail::fill_owned_contacts<ExecSpace>(geometry, bins, grains.inv_mass_per_kg, contacts, n);
-  detail::fill_incidence<ExecSpace>(geometry, bins, contacts, n);
+  detail::fill_owned_contacts<ExecSpace>(geometry, bins, grains.inv_mass_per_kg, contacts, workspace, n);
+  detail::fill_incidence<ExecSpace>(geometry, bins, contacts, workspace, n);
+}
+
+/// detect_contacts with a workspace of its own.
+template <class ExecSpace>
+void detect_contacts(const Grains<typename ExecSpace::memory_space>& grains,
+                     const CellBins<typename ExecSpace::memory_space>& bins, const DetectionSettings& settings,
+                     Contacts<typename ExecSpace::memory_space>& contacts) {
+  DetectionWorkspace<typename ExecSpace::memory_space> workspace;
+  detect_contacts<ExecSpace>(grains, bins, settings, contacts, workspace);
 }
 
 }  // namespace grt

@@ -149,6 +149,15 @@ TYPED_TEST(ContactDetection, AllGrainsInOneCell) {
   expect_matches_reference<TypeParam>(g, box(1.0, 1.0, 0.98));
 }
 
+TYPED_TEST(ContactDetection, GrainsWithMoreNeighboursThanTheWorkspaceKeeps) {
+  // A tight cluster of 40 grains (each in contact with all others: more than the workspace
+  // keeps, so those grains search their block again) among dilute ones that keep theirs.
+  auto g = random_grains(1500, 0.05, 0.05, 1e-3, 11);
+  static_assert(grt::DetectionWorkspace<Kokkos::HostSpace>::capacity < 39);
+  for (int i = 0; i < 40; ++i) g.add(0.02 + 1e-4 * std::cos(i), 0.03 + 1e-4 * std::sin(1.7 * i), 1e-3);
+  expect_matches_reference<TypeParam>(g, box(0.05, 0.05, 0.1e-3));
+}
+
 TEST(ContactDetectionDeterminism, SerialAndDefaultSpaceAgreeBitwise) {
   const double d0 = 1e-3;
   const auto g = random_grains(100000, 0.3, 0.3, d0, 17);
@@ -171,9 +180,12 @@ TYPED_TEST(ContactDetection, ReusedViewsGiveTheSameContacts) {
   const auto sparse = random_grains(2000, 0.2, 0.2, d0, 6);
   auto fresh = grt::test::detect<TypeParam>(sparse, box(0.2, 0.2, 0.1 * d0));
   auto reused = grt::test::detect<TypeParam>(dense, box(0.02, 0.02, 0.1 * d0));
+  // The same workspace for both: what the dense packing's counting pass kept must not leak.
+  grt::DetectionWorkspace<typename TypeParam::memory_space> workspace;
+  grt::detect_contacts<TypeParam>(reused.grains, reused.bins, box(0.02, 0.02, 0.1 * d0), reused.contacts, workspace);
   reused.grains = fresh.grains;
   reused.bins = fresh.bins;
-  grt::detect_contacts<TypeParam>(reused.grains, reused.bins, box(0.2, 0.2, 0.1 * d0), reused.contacts);
+  grt::detect_contacts<TypeParam>(reused.grains, reused.bins, box(0.2, 0.2, 0.1 * d0), reused.contacts, workspace);
   const auto a = grt::test::to_host(fresh.contacts), b = grt::test::to_host(reused.contacts);
   EXPECT_EQ(a.key, b.key);
   EXPECT_EQ(a.incident, b.incident);

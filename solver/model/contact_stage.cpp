@@ -19,7 +19,7 @@ void ContactStage<ExecSpace>::detect(const Grains<Mem>& grains) {
   std::swap(impulse_, previous_impulse_);
   bin_grains<ExecSpace>(grains.position_m, cells_, bins_);
   const DetectionSettings detection{settings_.width_m, settings_.height_m, settings_.alert_distance_m};
-  detect_contacts<ExecSpace>(grains, bins_, detection, current_);
+  detect_contacts<ExecSpace>(grains, bins_, detection, current_, detection_workspace_);
   warm_start_impulses<ExecSpace>(previous_, previous_impulse_, current_, impulse_);
   if (previous_coloured_)
     carry_over_by_key<ExecSpace>(previous_, workspace_.sweeps.colouring.colour, current_,

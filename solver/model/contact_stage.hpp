@@ -62,6 +62,7 @@ class ContactStage {
   CellGrid cells_;
   CellBins<Mem> bins_;
   Contacts<Mem> current_, previous_;
+  DetectionWorkspace<Mem> detection_workspace_;
   ImpulseView<Mem> impulse_, previous_impulse_;
   ContactSolverWorkspace<Mem> workspace_;
   /// workspace_.sweeps.colouring.colour holds current_'s colours (after project() or restore()), for the
