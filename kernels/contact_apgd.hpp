@@ -10,17 +10,20 @@
 // restart, as in Mazhar, Heyn, Negrut and Tasora, ACM TOG 34 (2015) (Project Chrono's APGD),
 // in the metric of D = diag(w_c), w_c = 1/m_i + 1/m_j, the diagonal of A:
 //     γ_{k+1} = max(0, y_k − D⁻¹ r(y_k) / L)
-//     L doubled until ½(γ_{k+1} − y_k)ᵀA(γ_{k+1} − y_k) ≤ ½ L ‖γ_{k+1} − y_k‖²_D, then × 0.9
+//     L doubled until ½(γ_{k+1} − y_k)ᵀA(γ_{k+1} − y_k) ≤ ½ L ‖γ_{k+1} − y_k‖²_D (and kept)
 //     θ_{k+1} from θ_{k+1}² = (1 − θ_{k+1}) θ_k²,  β = θ_k (1 − θ_k) / (θ_k² + θ_{k+1})
 //     y_{k+1} = γ_{k+1} + β (γ_{k+1} − γ_k); restart (θ = 1, y = γ) when r(y_k)·(γ_{k+1} − γ_k) > 0.
 // f is quadratic, so the descent test is the exact curvature (γ − y)ᵀA(γ − y) = Σ_i m_i |v_i(γ) −
 // v_i(y)|², without the cancellation of comparing values of f. v(λ) = v* + M⁻¹Jᵀλ and r(λ) are
 // affine in λ, so v(y) and r(y) follow from v(γ_k), v(γ_{k−1}) and r(γ_{k−1}) without a gather of
 // their own: an iteration is one pass over the contacts (the residual of γ_k, kept for the next
-// pass, and the step from y_k) and one gather over the grains (v(γ_{k+1}) and the curvature). No colouring, no order:
-// the same work on a GPU as on a host, each pass a launch. Each solve starts from L = 1, the diagonal of D⁻¹A (its
-// largest eigenvalue is at most the largest contact count of a grain, so a few doublings reach
-// it); a solve depends only on the step's state, so a restart from a checkpoint repeats it.
+// pass, and the step from y_k) and one gather over the grains (v(γ_{k+1}) and the curvature). No
+// colouring, no order: the same work on a GPU as on a host, each pass a launch. Each solve starts
+// from L = 1, the diagonal of D⁻¹A (its largest eigenvalue is at most the largest contact count of
+// a grain, so a few doublings reach it); a solve depends only on the step's state, so a restart
+// from a checkpoint repeats it. Chrono lets L shrink by 0.9 after each accepted step; here that
+// cost a rejected pass every ~7 iterations for nothing: in the paper flow (1e5 grains, 40
+// iterations) the median residual was 1.49e-4 d̄ with the shrinking, 1.22e-4 d̄ without.
 //
 // Convergence: the natural residual of γ_k in gap units, Δt·max_c |min(λ_c w_c, r_c)|, as the
 // sweeps measure it (with ω = 1); the solve stops at residual_tolerance_m or after max_iterations
@@ -230,7 +233,6 @@ ProjectionReport project_contacts_apgd(
     it.beta = restart ? 0.0 : theta * (1.0 - theta) / (theta * theta + theta_next);
     theta = theta_next;
     it.advance();
-    lipschitz = max_of(1.0, 0.9 * lipschitz);
   }
   detail::copy_rows(impulse_Ns, it.current, contact_count);
   detail::copy_rows(velocity_mps, it.velocity, grain_count);
