@@ -111,6 +111,7 @@ TEST(Scene, EveryBadValueIsRejectedWithItsKeyLineAndWhatIsAllowed) {
       {"gas.enabled", "1", "allowed: true or false"},
       {"grains.count", "1.5", "allowed: an integer"},
       {"grains.seed", "-3", "allowed: an integer >= 0"},
+      {"grains.sort_interval_steps", "-1", "-1 is out of range; allowed: a finite value >= 0"},
       {"cell.height_m", "[0.01, 0.02]", "is an array; allowed: a number"},
       {"time.end_s", "{ value = 1 }", "is a table; allowed: a number"},
       // impossible values
@@ -312,6 +313,7 @@ grt::Scene random_scene(std::mt19937_64& rng) {
     s.grains.filling_height_m = uniform(0.1, 1.0) * s.cell.height_m;
   s.grains.density_kg_m3 = uniform(100.0, 5000.0);
   s.grains.seed = std::uint64_t(integer(0, std::numeric_limits<std::int64_t>::max()));
+  s.grains.sort_interval_steps = integer(0, 1000);
   s.gas.enabled = coin();
   s.gas.viscosity_Pa_s = uniform(1e-6, 1e-4);
   s.gas.initial_pressure_Pa = uniform(1e4, 1e6);
@@ -366,6 +368,7 @@ void expect_identical(const grt::Scene& a, const grt::Scene& b) {
   EXPECT_EQ(a.grains.polydispersity, b.grains.polydispersity);
   EXPECT_EQ(a.grains.density_kg_m3, b.grains.density_kg_m3);
   EXPECT_EQ(a.grains.seed, b.grains.seed);
+  EXPECT_EQ(a.grains.sort_interval_steps, b.grains.sort_interval_steps);
   EXPECT_EQ(a.gas.enabled, b.gas.enabled);
   EXPECT_EQ(a.gas.viscosity_Pa_s, b.gas.viscosity_Pa_s);
   EXPECT_EQ(a.gas.initial_pressure_Pa, b.gas.initial_pressure_Pa);
@@ -430,7 +433,7 @@ TEST(Scene, ToTomlWritesEveryKey) {
     EXPECT_NE(text.find(line, at), std::string::npos) << key << " missing in\n" << text;
   }
   // A new key must be added to random_scene and expect_identical above, and to docs/scenes.md.
-  EXPECT_EQ(grt::scene_keys().size(), 44u);
+  EXPECT_EQ(grt::scene_keys().size(), 45u);
 }
 
 TEST(Scene, EqualityNoticesChanges) {

@@ -6,8 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -114,8 +116,9 @@ TEST(Simulation, GasOnFallsSlowerThanGasOff) {
   EXPECT_GT(with_gas, 0.5 * without_gas);
 }
 
-TEST(Simulation, RestartFromCheckpointFileIsBitIdentical) {
-  const grt::Scene scene = small_scene();
+namespace {
+
+void expect_bit_identical_restart(const grt::Scene& scene) {
   grt::Simulation<Space> straight(scene, grt::SimulationPhysics::of(scene), settled_grains());
   for (int s = 0; s < 60; ++s) straight.advance();
   const std::string path = ::testing::TempDir() + "grt_restart_test.ckpt";
@@ -135,6 +138,62 @@ TEST(Simulation, RestartFromCheckpointFileIsBitIdentical) {
   EXPECT_EQ(a.position_m, b.position_m);
   EXPECT_EQ(a.velocity_mps, b.velocity_mps);
   EXPECT_EQ(a.overpressure_Pa, b.overpressure_Pa);
+  EXPECT_EQ(a.slot_order, b.slot_order);
+}
+
+}  // namespace
+
+TEST(Simulation, RestartFromCheckpointFileIsBitIdentical) {
+  expect_bit_identical_restart(small_scene());
+}
+
+TEST(Simulation, RestartBetweenTwoSortsOfTheGrainsIsBitIdentical) {
+  // Sorted at steps 0, 7, …, 56 and 63: the checkpoint at step 60 holds an order the state
+  // then cannot tell, and the warm-start contacts by grain number.
+  expect_bit_identical_restart(small_scene({"grains.sort_interval_steps=7"}));
+}
+
+namespace {
+
+std::vector<int> numbers_up_to(std::size_t n) {
+  std::vector<int> numbers(n);
+  for (std::size_t g = 0; g < n; ++g) numbers[g] = int(g);
+  return numbers;
+}
+
+}  // namespace
+
+TEST(Simulation, SortingTheGrainsChangesOnlyTheOrderOfSums) {
+  // The same run with and without sorting, compared grain by grain: sums over contacts and nodes
+  // in another order round differently, and so the runs differ by round-off after 30 steps,
+  // however the solves are capped; a lost warm start or a grain under another number would be
+  // orders of magnitude more. Each grain keeps its number in the snapshot.
+  const grt::Scene unsorted = small_scene({"grains.sort_interval_steps=0"});
+  const grt::Scene sorted = small_scene({"grains.sort_interval_steps=4"});
+  grt::Simulation<Space> a(unsorted, grt::SimulationPhysics::of(unsorted), settled_grains());
+  grt::Simulation<Space> b(sorted, grt::SimulationPhysics::of(sorted), settled_grains());
+  for (int s = 0; s < 30; ++s) a.advance(), b.advance();
+  const auto sa = a.snapshot(), sb = b.snapshot();
+  EXPECT_EQ(sa.slot_order, numbers_up_to(sa.diameter_m.size()));
+  EXPECT_NE(sb.slot_order, sa.slot_order) << "the settled packing is in lattice order, not in cell order";
+  EXPECT_EQ(sa.diameter_m, sb.diameter_m);
+  double largest_m = 0.0;
+  for (std::size_t k = 0; k < sa.position_m.size(); ++k)
+    largest_m = std::max(largest_m, std::abs(double(sa.position_m[k]) - double(sb.position_m[k])));
+  // 1 000 units in the last place of a coordinate of the cell's size (measured: a few).
+  EXPECT_LT(largest_m, 1e3 * std::numeric_limits<grt::Real>::epsilon() * unsorted.cell.height_m);
+  std::printf("largest position difference after 30 steps: %.3g m\n", largest_m);
+}
+
+TEST(Simulation, ASnapshotWhoseSlotOrderIsNoOrderIsAClearError) {
+  grt::Simulation<Space> sim(small_scene(), grt::SimulationPhysics::of(small_scene()), settled_grains());
+  grt::SimulationSnapshot s = sim.snapshot();
+  s.slot_order[1] = s.slot_order[0];  // grain 0 twice, another grain nowhere
+  EXPECT_THROW(grt::Simulation<Space>(small_scene(), grt::SimulationPhysics::of(small_scene()), s),
+               std::invalid_argument);
+  s.slot_order.pop_back();
+  EXPECT_THROW(grt::Simulation<Space>(small_scene(), grt::SimulationPhysics::of(small_scene()), s),
+               std::invalid_argument);
 }
 
 TEST(Simulation, ACheckpointOfARealRunPassesTheValueChecksOfAFileReadBack) {

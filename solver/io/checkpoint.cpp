@@ -35,6 +35,7 @@ void write_state(h5::File& file, const CheckpointState& state) {
   write_array(file, "/grains/position_m", state.position_m, {n, 2});
   write_array(file, "/grains/velocity_mps", state.velocity_mps, {n, 2});
   write_array(file, "/grains/diameter_m", state.diameter_m, {n});
+  if (!state.grain_slot_order.empty()) write_array(file, "/grains/slot_order", state.grain_slot_order, {n});
   write_array(file, "/contacts/keys", state.contact_keys, {state.contact_keys.size()});
   write_array(file, "/contacts/impulses", state.contact_impulses, {state.contact_impulses.size()});
   if (!state.contact_colours.empty())
@@ -75,6 +76,7 @@ CheckpointState read_state(const h5::File& file) {
   require_shape(file, "/grains/velocity_mps", {n, 2});
   state.position_m = file.read<Real>("/grains/position_m");
   state.velocity_mps = file.read<Real>("/grains/velocity_mps");
+  if (file.exists("/grains/slot_order")) state.grain_slot_order = file.read<std::int32_t>("/grains/slot_order");
   state.contact_keys = file.read<std::int64_t>("/contacts/keys");
   state.contact_impulses = file.read<double>("/contacts/impulses");
   if (file.exists("/contacts/colours")) state.contact_colours = file.read<std::int32_t>("/contacts/colours");
@@ -95,6 +97,7 @@ void CheckpointState::validate() const {
   const std::size_t n = grain_count();
   require_size("position_m", position_m.size(), 2 * n);
   require_size("velocity_mps", velocity_mps.size(), 2 * n);
+  if (!grain_slot_order.empty()) require_size("grain_slot_order", grain_slot_order.size(), n);
   require_size("contact_impulses", contact_impulses.size(), contact_keys.size());
   if (!contact_colours.empty()) require_size("contact_colours", contact_colours.size(), contact_keys.size());
   if (grid_nx < 0 || grid_ny < 0) throw std::invalid_argument("checkpoint grid size is negative");

@@ -24,6 +24,10 @@ struct CheckpointState {
   std::vector<Real> position_m;    ///< N·2, (x, y) per grain
   std::vector<Real> velocity_mps;  ///< N·2
   std::vector<Real> diameter_m;    ///< N
+  /// N: the number of the grain in each slot of the simulation (its order of the grains in
+  /// memory, which sorting changes); empty (a checkpoint of an earlier version): slot g, grain g.
+  /// The arrays above, and the contact keys, are by grain number.
+  std::vector<std::int32_t> grain_slot_order;
 
   /// Warm start of the contact solver: one key (the grain pair, as the contact solver encodes
   /// it) per impulse.

@@ -1,11 +1,36 @@
 #include "solver/model/contact_stage.hpp"
 
+#include <algorithm>
+#include <numeric>
 #include <utility>
 
 #include "kernels/execution_spaces.hpp"
 #include "kernels/reductions.hpp"
 
 namespace grt {
+
+ContactMemory renumbered(const ContactMemory& memory, const std::vector<int>& new_index) {
+  const std::size_t n = memory.key.size();
+  std::vector<std::int64_t> keys(n);
+  for (std::size_t c = 0; c < n; ++c) {
+    const int first = new_index[std::size_t(memory.key[c] >> 32)];
+    const int second = int(std::int32_t(std::uint32_t(memory.key[c])));
+    if (is_wall(second))
+      keys[c] = contact_key(first, second);
+    else
+      keys[c] = contact_key(std::min(first, new_index[second]), std::max(first, new_index[second]));
+  }
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return keys[a] < keys[b]; });
+  ContactMemory out;
+  for (const std::size_t c : order) {
+    out.key.push_back(keys[c]);
+    out.impulse_Ns.push_back(memory.impulse_Ns[c]);
+    if (!memory.colour.empty()) out.colour.push_back(memory.colour[c]);
+  }
+  return out;
+}
 
 template <class ExecSpace>
 ContactStage<ExecSpace>::ContactStage(const ContactStageSettings& settings)

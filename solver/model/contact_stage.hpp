@@ -30,6 +30,9 @@ struct ContactMemory {
   std::vector<int> colour;
 };
 
+/// `memory` with grain g renamed new_index[g] (a permutation), its contacts again in key order.
+ContactMemory renumbered(const ContactMemory& memory, const std::vector<int>& new_index);
+
 template <class ExecSpace>
 class ContactStage {
  public:

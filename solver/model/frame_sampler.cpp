@@ -39,8 +39,8 @@ HostFrame FrameSampler<ExecSpace>::sample(const Simulation<ExecSpace>& simulatio
   } else {
     f.pressure_Pa.assign(grid_.node_count(), ambient_Pa);
   }
-  f.position_m = to_host_rows<Real>(simulation.grains().position_m);
-  f.velocity_mps = to_host_rows<Real>(simulation.grains().velocity_mps);
+  f.position_m = simulation.position_rows_m();
+  f.velocity_mps = simulation.velocity_rows_mps();
   return f;
 }
 

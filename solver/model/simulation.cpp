@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 
@@ -103,6 +104,53 @@ void require_gas_fields_fit(const SimulationSnapshot& s, const NodeGrid& grid) {
                               " nodes (cell or gas.grid_spacing_d changed since the snapshot?)");
 }
 
+/// A snapshot's slot order, checked to be a permutation of its grains; 0, 1, … if it has none.
+std::vector<int> slot_order_of(const SimulationSnapshot& s) {
+  const std::size_t n = s.diameter_m.size();
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  if (s.slot_order.empty()) return order;
+  std::vector<char> seen(n, 0);
+  for (const int g : s.slot_order)
+    if (g < 0 || std::size_t(g) >= n || seen[std::size_t(g)]++ || s.slot_order.size() != n)
+      throw std::invalid_argument("snapshot: the slot order (" + std::to_string(s.slot_order.size()) +
+                                  " entries) is not an order of its " + std::to_string(n) + " grains");
+  return s.slot_order;
+}
+
+/// Rows of `width` values per grain: in slot order from rows by grain number (to_slots), or back.
+template <class T>
+std::vector<T> reordered_rows(const std::vector<T>& rows, const std::vector<int>& slot_order, bool to_slots) {
+  std::vector<T> out(rows.size());
+  const std::size_t width = slot_order.empty() ? 1 : rows.size() / slot_order.size();
+  for (std::size_t k = 0; k < slot_order.size(); ++k)
+    for (std::size_t d = 0; d < width; ++d) {
+      const std::size_t slot = k * width + d, numbered = std::size_t(slot_order[k]) * width + d;
+      out[to_slots ? slot : numbered] = rows[to_slots ? numbered : slot];
+    }
+  return out;
+}
+
+std::vector<int> inverse_order(const std::vector<int>& order) {
+  std::vector<int> inverse(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) inverse[std::size_t(order[k])] = int(k);
+  return inverse;
+}
+
+/// A copy of `values` whose entry k is values(source(k)).
+template <class ExecSpace, class View>
+View gathered(const View& values, const Kokkos::View<int*, typename ExecSpace::memory_space>& source) {
+  View out(Kokkos::view_alloc(values.label(), Kokkos::WithoutInitializing), values.extent(0));
+  Kokkos::parallel_for(
+      "grt::sort_grains::gather", Kokkos::RangePolicy<ExecSpace>(0, values.extent(0)), KOKKOS_LAMBDA(const int k) {
+        if constexpr (View::rank == 1)
+          out(k) = values(source(k));
+        else
+          for (int d = 0; d < int(values.extent(1)); ++d) out(k, d) = values(source(k), d);
+      });
+  return out;
+}
+
 /// `placed` at rest at t = 0: no contacts yet and no gas fields, so the gas starts at P₀.
 SimulationSnapshot snapshot_at_rest(const Scene& scene, const PlacedGrains& placed) {
   GrainRows rows = grain_rows(placed);
@@ -139,19 +187,24 @@ Simulation<ExecSpace>::Simulation(const Scene& scene, const SimulationPhysics& p
     : scene_(scene),
       physics_(physics),
       contacts_(contact_settings(scene, s.diameter_m)),
+      sort_cells_(CellGrid::for_box(
+          scene.cell.width_m, scene.cell.height_m,
+          diameter_range(s.diameter_m).second + scene.contacts.alert_distance_d * scene.grains.diameter_m)),
       dt_control_(scene.time, diameter_range(s.diameter_m).first),
       timer_(phase_names),
       step_(s.step),
       time_s_(s.time_s),
       last_dt_s_(s.last_dt_s),
       next_dt_s_(s.next_dt_s) {
+  const std::vector<int> order = slot_order_of(s);
   allocate_grains(s.diameter_m.size());
-  from_host_rows(grains_.position_m, s.position_m);
-  from_host_rows(grains_.velocity_mps, s.velocity_mps);
+  from_host_rows(grains_.position_m, reordered_rows(s.position_m, order, true));
+  from_host_rows(grains_.velocity_mps, reordered_rows(s.velocity_mps, order, true));
   max_speed_mps_ = max_speed_mps<ExecSpace>(grains_.velocity_mps);
-  from_host_rows(grains_.diameter_m, s.diameter_m);
+  from_host_rows(grains_.diameter_m, reordered_rows(s.diameter_m, order, true));
+  from_host_rows(grain_number_, order);
   set_mass_properties<ExecSpace>(grains_, scene.grains.density_kg_m3);
-  contacts_.restore(s.contacts);
+  contacts_.restore(renumbered(s.contacts, inverse_order(order)));
   if (physics.gas_enabled) {
     gas_ = std::make_unique<GasStage<ExecSpace>>(gas_settings(scene, diameter_range(s.diameter_m).first));
     // A snapshot of a run with the gas off has no gas fields: the gas starts at P₀, as from rest.
@@ -176,6 +229,7 @@ Simulation<ExecSpace>::~Simulation() = default;
 template <class ExecSpace>
 void Simulation<ExecSpace>::allocate_grains(std::size_t n) {
   grains_ = Grains<Mem>(n);
+  grain_number_ = Kokkos::View<int*, Mem>("grain_number", n);
   free_velocity_ = typename Grains<Mem>::Vector("free_velocity", n);
   if (physics_.gas_enabled) gas_acceleration_ = typename Grains<Mem>::Vector("gas_acceleration", n);
 }
@@ -187,7 +241,11 @@ StepReport Simulation<ExecSpace>::advance() {
   report.dt_s = next_dt_s_;
   const double dt = next_dt_s_;
   const double speed_before_mps = max_speed_mps_;
-  timer_.time("bins+contacts", [&] { contacts_.detect(grains_); });
+  const long sort_interval = scene_.grains.sort_interval_steps;
+  timer_.time("bins+contacts", [&] {
+    if (sort_interval > 0 && step_ % sort_interval == 0) sort_grains();
+    contacts_.detect(grains_);
+  });
   if (gas_) {
     report.gas_ran = true;
     timer_.time("smoothing", [&] { gas_->smooth(grains_); });
@@ -226,12 +284,41 @@ StepReport Simulation<ExecSpace>::advance() {
 }
 
 template <class ExecSpace>
+void Simulation<ExecSpace>::sort_grains() {
+  bin_grains<ExecSpace>(grains_.position_m, sort_cells_, sort_bins_);
+  const auto source = sort_bins_.sorted_grain;  // slot k takes the grain of slot source(k)
+  grains_.position_m = gathered<ExecSpace>(grains_.position_m, source);
+  grains_.velocity_mps = gathered<ExecSpace>(grains_.velocity_mps, source);
+  grains_.diameter_m = gathered<ExecSpace>(grains_.diameter_m, source);
+  grains_.volume_m3 = gathered<ExecSpace>(grains_.volume_m3, source);
+  grains_.inv_mass_per_kg = gathered<ExecSpace>(grains_.inv_mass_per_kg, source);
+  grain_number_ = gathered<ExecSpace>(grain_number_, source);
+  contacts_.restore(renumbered(contacts_.memory(), inverse_order(to_host_rows<int>(source))));
+}
+
+template <class ExecSpace>
+template <class View>
+std::vector<Real> Simulation<ExecSpace>::rows_by_number(const View& values) const {
+  return reordered_rows(to_host_rows<Real>(values), to_host_rows<int>(grain_number_), false);
+}
+
+template <class ExecSpace>
+std::vector<Real> Simulation<ExecSpace>::position_rows_m() const {
+  return rows_by_number(grains_.position_m);
+}
+
+template <class ExecSpace>
+std::vector<Real> Simulation<ExecSpace>::velocity_rows_mps() const {
+  return rows_by_number(grains_.velocity_mps);
+}
+
+template <class ExecSpace>
 void Simulation<ExecSpace>::check_step_collapse(const StepReport& r, const std::string& held_by) {
   steps_at_dt_min_ = held_by.empty() ? 0 : steps_at_dt_min_ + 1;
   if (steps_at_dt_min_ < scene_.time.max_steps_at_dt_min) return;
   // Once, at the failure: the fastest grain on the host.
-  const std::vector<Real> v = to_host_rows<Real>(grains_.velocity_mps);
-  const std::vector<Real> x = to_host_rows<Real>(grains_.position_m);
+  const std::vector<Real> v = velocity_rows_mps();
+  const std::vector<Real> x = position_rows_m();
   std::size_t fastest = 0;
   for (std::size_t i = 1; 2 * i < v.size(); ++i)
     if (std::hypot(v[2 * i], v[2 * i + 1]) > std::hypot(v[2 * fastest], v[2 * fastest + 1])) fastest = i;
@@ -280,10 +367,11 @@ SimulationSnapshot Simulation<ExecSpace>::snapshot() const {
   s.time_s = time_s_;
   s.last_dt_s = last_dt_s_;
   s.next_dt_s = next_dt_s_;
-  s.position_m = to_host_rows<Real>(grains_.position_m);
-  s.velocity_mps = to_host_rows<Real>(grains_.velocity_mps);
-  s.diameter_m = to_host_rows<Real>(grains_.diameter_m);
-  s.contacts = contacts_.memory();
+  s.position_m = position_rows_m();
+  s.velocity_mps = velocity_rows_mps();
+  s.diameter_m = rows_by_number(grains_.diameter_m);
+  s.slot_order = to_host_rows<int>(grain_number_);
+  s.contacts = renumbered(contacts_.memory(), s.slot_order);
   if (gas_) {
     s.overpressure_Pa = to_host_rows<double>(gas_->overpressure_Pa());
     s.solid_fraction = to_host_rows<Real>(gas_->fields().solid_fraction);

@@ -56,7 +56,8 @@ struct StepReport {
   GrainHealth health;
 };
 
-/// Everything a run needs to continue bit for bit (host copies; a checkpoint stores this).
+/// Everything a run needs to continue bit for bit (host copies; a checkpoint stores this). Grains
+/// are by their number (grain g in row g) and contact keys name grains by number.
 struct SimulationSnapshot {
   long step = 0;
   double time_s = 0.0;
@@ -64,6 +65,9 @@ struct SimulationSnapshot {
   double next_dt_s = 0.0;
   std::vector<Real> position_m, velocity_mps;  ///< N×2, row-major
   std::vector<Real> diameter_m;
+  /// The number of the grain in each of the simulation's slots, the order it keeps them in
+  /// (grains.sort_interval_steps); empty: slot g holds grain g.
+  std::vector<int> slot_order;
   ContactMemory contacts;
   std::vector<double> overpressure_Pa;  ///< ny×nx; empty with the gas off
   std::vector<Real> solid_fraction;     ///< the last step's ρ, ny×nx; empty with the gas off
@@ -102,7 +106,13 @@ class Simulation {
   double time_s() const { return time_s_; }
   double next_dt_s() const { return next_dt_s_; }
   std::size_t grain_count() const { return grains_.size(); }
+  /// The grains in the simulation's order of slots, which sorting changes (grain_numbers()).
   const Grains<Mem>& grains() const { return grains_; }
+  /// The number of the grain in each slot of grains().
+  const Kokkos::View<int*, Mem>& grain_numbers() const { return grain_number_; }
+  /// Host rows (N×2) of positions and velocities, grain g in row g.
+  std::vector<Real> position_rows_m() const;
+  std::vector<Real> velocity_rows_mps() const;
   /// The gas stage, or nullptr with the gas off.
   const GasStage<ExecSpace>* gas() const { return gas_.get(); }
   const ContactStage<ExecSpace>& contacts() const { return contacts_; }
@@ -119,12 +129,20 @@ class Simulation {
   void check_step_collapse(const StepReport& report, const std::string& held_by);
   void allocate_grains(std::size_t n);
   void restore_gas(const SimulationSnapshot& snapshot);
+  /// Renumbers the slots in the order of the grains' cells, the warm-start contacts with them.
+  void sort_grains();
+  /// Host rows of a per-grain View, grain g in row g.
+  template <class View>
+  std::vector<Real> rows_by_number(const View& values) const;
 
   Scene scene_;
   SimulationPhysics physics_;
   Grains<Mem> grains_;
+  Kokkos::View<int*, Mem> grain_number_;  ///< of the grain in each slot
   typename Grains<Mem>::Vector free_velocity_, gas_acceleration_;
   ContactStage<ExecSpace> contacts_;
+  CellGrid sort_cells_;
+  CellBins<Mem> sort_bins_;
   std::unique_ptr<GasStage<ExecSpace>> gas_;
   TimeStepControl dt_control_;
   PhaseTimer timer_;

@@ -12,6 +12,7 @@ CheckpointState checkpoint_of(const SimulationSnapshot& s, const NodeGrid& grid,
   c.position_m = s.position_m;
   c.velocity_mps = s.velocity_mps;
   c.diameter_m = s.diameter_m;
+  c.grain_slot_order.assign(s.slot_order.begin(), s.slot_order.end());
   c.contact_keys = s.contacts.key;
   c.contact_impulses = s.contacts.impulse_Ns;
   c.contact_colours.assign(s.contacts.colour.begin(), s.contacts.colour.end());
@@ -33,6 +34,7 @@ SimulationSnapshot snapshot_of(const CheckpointState& c) {
   s.position_m = c.position_m;
   s.velocity_mps = c.velocity_mps;
   s.diameter_m = c.diameter_m;
+  s.slot_order.assign(c.grain_slot_order.begin(), c.grain_slot_order.end());
   s.contacts.key = c.contact_keys;
   s.contacts.impulse_Ns = c.contact_impulses;
   s.contacts.colour.assign(c.contact_colours.begin(), c.contact_colours.end());

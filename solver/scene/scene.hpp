@@ -59,6 +59,9 @@ struct Scene {
     double polydispersity = 0.1;             ///< diameters uniform in [d(1-p), d(1+p)]
     double density_kg_m3 = 1050.0;           ///< grain material (polystyrene)
     std::uint64_t seed = 1;                  ///< diameters and initial placement
+    /// Steps between renumberings of the grains in cell order (memory locality; 0: never).
+    /// Output and checkpoints keep each grain's original number.
+    std::int64_t sort_interval_steps = 200;
   };
   struct Gas {
     bool enabled = true;

@@ -101,6 +101,7 @@ void for_each_field(Visitor&& visit) {
   GRT_SCENE_FIELD(grains.polydispersity, below_one);
   GRT_SCENE_FIELD(grains.density_kg_m3, positive);
   GRT_SCENE_FIELD(grains.seed, non_negative);
+  GRT_SCENE_FIELD(grains.sort_interval_steps, non_negative);
 
   GRT_SCENE_FIELD(gas.enabled);
   GRT_SCENE_FIELD(gas.viscosity_Pa_s, positive);
