@@ -143,10 +143,13 @@ View gathered(const View& values, const Kokkos::View<int*, typename ExecSpace::m
   View out(Kokkos::view_alloc(values.label(), Kokkos::WithoutInitializing), values.extent(0));
   Kokkos::parallel_for(
       "grt::sort_grains::gather", Kokkos::RangePolicy<ExecSpace>(0, values.extent(0)), KOKKOS_LAMBDA(const int k) {
+        // Captured here, not first inside the constexpr-if, which nvcc refuses.
+        const int from = source(k);
+        const View &to = out, &in = values;
         if constexpr (View::rank == 1)
-          out(k) = values(source(k));
+          to(k) = in(from);
         else
-          for (int d = 0; d < int(values.extent(1)); ++d) out(k, d) = values(source(k), d);
+          for (int d = 0; d < int(in.extent(1)); ++d) to(k, d) = in(from, d);
       });
   return out;
 }
