@@ -66,6 +66,13 @@ KOKKOS_INLINE_FUNCTION constexpr int wall_of(int second) {
 KOKKOS_INLINE_FUNCTION constexpr std::int64_t contact_key(int first, int second) {
   return std::int64_t(std::uint64_t(std::uint32_t(first)) << 32 | std::uint64_t(std::uint32_t(second)));
 }
+/// The members contact_key(first, second) encodes.
+KOKKOS_INLINE_FUNCTION constexpr int key_first(std::int64_t key) {
+  return int(std::uint64_t(key) >> 32);
+}
+KOKKOS_INLINE_FUNCTION constexpr int key_second(std::int64_t key) {
+  return int(std::int32_t(std::uint32_t(std::uint64_t(key))));
+}
 
 /// Entries of `incident`: which contact, and the sign of its impulse on the listing grain.
 KOKKOS_INLINE_FUNCTION constexpr int incident_contact(int code) {

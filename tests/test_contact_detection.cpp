@@ -158,6 +158,12 @@ TYPED_TEST(ContactDetection, GrainsWithMoreNeighboursThanTheWorkspaceKeeps) {
   expect_matches_reference<TypeParam>(g, box(0.05, 0.05, 0.1e-3));
 }
 
+// key_first and key_second invert contact_key, for pairs and for wall codes.
+static_assert(grt::key_first(grt::contact_key(123456, 654321)) == 123456);
+static_assert(grt::key_second(grt::contact_key(123456, 654321)) == 654321);
+static_assert(grt::key_first(grt::contact_key(2147483647, grt::wall_code(3))) == 2147483647);
+static_assert(grt::key_second(grt::contact_key(2147483647, grt::wall_code(3))) == grt::wall_code(3));
+
 TEST(ContactDetectionDeterminism, SerialAndDefaultSpaceAgreeBitwise) {
   const double d0 = 1e-3;
   const auto g = random_grains(100000, 0.3, 0.3, d0, 17);

@@ -13,8 +13,8 @@ ContactMemory renumbered(const ContactMemory& memory, const std::vector<int>& ne
   const std::size_t n = memory.key.size();
   std::vector<std::int64_t> keys(n);
   for (std::size_t c = 0; c < n; ++c) {
-    const int first = new_index[std::size_t(memory.key[c] >> 32)];
-    const int second = int(std::int32_t(std::uint32_t(memory.key[c])));
+    const int first = new_index[std::size_t(key_first(memory.key[c]))];
+    const int second = key_second(memory.key[c]);
     if (is_wall(second))
       keys[c] = contact_key(first, second);
     else

@@ -55,6 +55,8 @@ class ContactStage {
   /// Σ of the impulses on grain–wall contacts of `wall` from the last project() (N·s).
   double wall_impulse_Ns(Wall wall) const;
   int contact_count() const { return current_.count; }
+  /// The cells grains are binned into (of the largest diameter plus the alert distance).
+  const CellGrid& cells() const { return cells_; }
 
   ContactMemory memory() const;
   /// Restores warm-start impulses and colours (e.g. from a checkpoint) for the next detect().

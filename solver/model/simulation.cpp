@@ -110,11 +110,14 @@ std::vector<int> slot_order_of(const SimulationSnapshot& s) {
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   if (s.slot_order.empty()) return order;
+  const auto refuse = [&] {
+    throw std::invalid_argument("snapshot: the slot order (" + std::to_string(s.slot_order.size()) +
+                                " entries) is not an order of its " + std::to_string(n) + " grains");
+  };
+  if (s.slot_order.size() != n) refuse();
   std::vector<char> seen(n, 0);
   for (const int g : s.slot_order)
-    if (g < 0 || std::size_t(g) >= n || seen[std::size_t(g)]++ || s.slot_order.size() != n)
-      throw std::invalid_argument("snapshot: the slot order (" + std::to_string(s.slot_order.size()) +
-                                  " entries) is not an order of its " + std::to_string(n) + " grains");
+    if (g < 0 || std::size_t(g) >= n || seen[std::size_t(g)]++) refuse();
   return s.slot_order;
 }
 
@@ -190,9 +193,6 @@ Simulation<ExecSpace>::Simulation(const Scene& scene, const SimulationPhysics& p
     : scene_(scene),
       physics_(physics),
       contacts_(contact_settings(scene, s.diameter_m)),
-      sort_cells_(CellGrid::for_box(
-          scene.cell.width_m, scene.cell.height_m,
-          diameter_range(s.diameter_m).second + scene.contacts.alert_distance_d * scene.grains.diameter_m)),
       dt_control_(scene.time, diameter_range(s.diameter_m).first),
       timer_(phase_names),
       step_(s.step),
@@ -288,7 +288,7 @@ StepReport Simulation<ExecSpace>::advance() {
 
 template <class ExecSpace>
 void Simulation<ExecSpace>::sort_grains() {
-  bin_grains<ExecSpace>(grains_.position_m, sort_cells_, sort_bins_);
+  bin_grains<ExecSpace>(grains_.position_m, contacts_.cells(), sort_bins_);
   const auto source = sort_bins_.sorted_grain;  // slot k takes the grain of slot source(k)
   grains_.position_m = gathered<ExecSpace>(grains_.position_m, source);
   grains_.velocity_mps = gathered<ExecSpace>(grains_.velocity_mps, source);

@@ -141,7 +141,6 @@ class Simulation {
   Kokkos::View<int*, Mem> grain_number_;  ///< of the grain in each slot
   typename Grains<Mem>::Vector free_velocity_, gas_acceleration_;
   ContactStage<ExecSpace> contacts_;
-  CellGrid sort_cells_;
   CellBins<Mem> sort_bins_;
   std::unique_ptr<GasStage<ExecSpace>> gas_;
   TimeStepControl dt_control_;
