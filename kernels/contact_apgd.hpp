@@ -26,8 +26,8 @@
 // iterations) the median residual was 1.49e-4 d̄ with the shrinking, 1.22e-4 d̄ without.
 //
 // Convergence: the natural residual of γ_k in gap units, Δt·max_c |min(λ_c w_c, r_c)|, as the
-// sweeps measure it (with ω = 1); the solve stops at residual_tolerance_m or after max_iterations
-// passes, returning γ_k with v(γ_k) (APGD is not monotone: the last iterate, not the best).
+// sweeps measure it (with ω = 1); the solve stops as the sweeps do (iterations_left, impacts
+// included), returning γ_k with v(γ_k) (APGD is not monotone: the last iterate, not the best).
 // Deterministic: the sums and maxima of a pass are taken over fixed blocks in a fixed order
 // (deterministic_fold); the gather is apply_impulses'.
 
@@ -156,12 +156,13 @@ template <class ExecSpace, class Mem>
 void apgd_target_rates(const Contacts<Mem>& contacts, const ProjectionSettings& settings,
                        ApgdWorkspace<Mem>& workspace) {
   reserve_entries(workspace.target_rate_mps, contacts.count, "apgd_target_rate");
-  const double inv_dt = 1.0 / settings.dt_s, recovery = settings.overlap_recovery;
+  const double inv_dt = 1.0 / settings.dt_s;
+  const TargetGap target_gap(settings);
   const auto gap = contacts.gap_m;
   const auto rate = workspace.target_rate_mps;
   Kokkos::parallel_for(
       "grt::project_contacts::apgd_target_rates", Kokkos::RangePolicy<ExecSpace>(0, contacts.count),
-      KOKKOS_LAMBDA(const int c) { rate(c) = target_gap_m(gap(c), recovery) * inv_dt; });
+      KOKKOS_LAMBDA(const int c) { rate(c) = target_gap(gap(c)) * inv_dt; });
 }
 
 /// Copies the first n rows of `from` into `to` unless they are the same View.
@@ -220,7 +221,7 @@ ProjectionReport project_contacts_apgd(
     report.residual_m = pass.residual_mps * settings.dt_s;
     report.relative_impulse_change = pass.largest_impulse > 0.0 ? pass.largest_change / pass.largest_impulse : 0.0;
     report.converged = report.residual_m <= settings.residual_tolerance_m;
-    if (report.converged || !std::isfinite(report.residual_m) || report.iterations >= settings.max_iterations) break;
+    if (!iterations_left(report, settings)) break;
     const double curvature =
         detail::apgd_grain_pass<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, it, workspace);
     // 1 % above L·‖γ − y‖²_D: round-off in v(y) once the step is tiny must not double L.

@@ -10,7 +10,11 @@
 // may close, but not overlap, within the step. Where they already overlap (g_c < 0), it is
 // overlap_recovery · g_c, with overlap_recovery in (0, 1]: the step removes that fraction of the
 // overlap (at first order, x += Δt v), so an overlap is relaxed over several steps instead of
-// being pushed apart at once with a large velocity.
+// being pushed apart at once with a large velocity — but at most max_recovery_speed_mps · Δt of
+// it. Without that bound the separation rate r |g_c| / Δt a contact asks for grows as the step
+// shrinks, and along a column of overlapping grains the rates add up: a packing landing at
+// 1 m/s rebounded at 6 m/s, kinetic energy that perfectly inelastic contacts cannot give
+// (docs/validation.md §5.4); bounded, an overlap's recovery gives at most that speed.
 //
 // The sweeps update one contact at a time as λ_c ← max(0, λ_c − ω r_c / w_c), w_c = 1/m_i +
 // 1/m_j, which with ω = 1 makes r_c = 0 exactly for that contact (or releases it); ω is a
@@ -48,7 +52,12 @@
 // pushed while opening (λ_c > 0 with r_c > 0). A projected update changes λ_c by exactly
 // −min(λ_c, ω r_c / w_c), so the residual is the largest |Δλ_c| w_c Δt / ω of the sweep, taken
 // with each contact's residual at its own update. The solve stops once it is at most
-// residual_tolerance_m, after max_iterations sweeps, or when it is no longer finite (diverged).
+// residual_tolerance_m, after max_iterations sweeps, or when it is no longer finite (diverged)
+// — unless at max_iterations its residual is still above impact_tolerance_m: an impact (a
+// packing landing on a wall, grains raining onto one), whose impulse must cross every row of
+// grains, which a capped solve cannot do; stopped there, the rows it did not reach overlap or
+// rebound. Such a solve goes on until its residual is at most impact_tolerance_m, or after
+// impact_max_iterations sweeps in all (iterations_left).
 // It reports the sweeps used, the last residual, the relative impulse change max_c |Δλ_c| /
 // max_c max(λ_c^old, λ_c^new) of the last sweep (a diagnostic: on hyperstatic packings, more
 // contacts than degrees of freedom, the impulses are not unique and their change stalls long
@@ -66,6 +75,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -81,9 +91,15 @@ enum class ProjectionScheme { jacobi, coloured_gauss_seidel, apgd };  ///< apgd:
 struct ProjectionSettings {
   ProjectionScheme scheme = ProjectionScheme::coloured_gauss_seidel;
   double dt_s = 0.0;
-  double overlap_recovery = 0.2;         ///< fraction of an existing overlap removed per step, in (0, 1]
-  double residual_tolerance_m = 1e-12;   ///< on the natural residual of a sweep, in gap units (m)
-  int max_iterations = 1000;             ///< sweeps (APGD: iterations) at most
+  double overlap_recovery = 0.2;  ///< fraction of an existing overlap removed per step, in (0, 1]
+  /// the separation rate an overlap's recovery may ask for at most (m/s; infinity: no bound)
+  double max_recovery_speed_mps = std::numeric_limits<double>::infinity();
+  double residual_tolerance_m = 1e-12;  ///< on the natural residual of a sweep, in gap units (m)
+  int max_iterations = 1000;            ///< sweeps (APGD: iterations) at most
+  /// An impact: a solve whose residual at max_iterations is still above impact_tolerance_m goes
+  /// on until it is not, up to impact_max_iterations in all (see the top of this header).
+  double impact_tolerance_m = std::numeric_limits<double>::infinity();
+  int impact_max_iterations = 0;
   double jacobi_relaxation = 0.5;        ///< ω of projected Jacobi
   double gauss_seidel_relaxation = 1.0;  ///< ω of coloured Gauss–Seidel (projected SOR if ≠ 1)
   /// The order of the colours in this solve's Gauss–Seidel sweeps (shuffled_colours); a
@@ -98,6 +114,14 @@ struct ProjectionReport {
   double max_gap_violation_m = 0.0;      ///< largest max(0, −(g⁺ + Δt·u)) after the solve
   bool converged = false;                ///< the residual reached the tolerance
 };
+
+/// Whether a solve goes on after an iteration that left `report`: not once converged or
+/// diverged (Jacobi with too large ω), nor at the cap, unless the residual there says impact.
+inline bool iterations_left(const ProjectionReport& report, const ProjectionSettings& settings) {
+  if (report.converged || !std::isfinite(report.residual_m)) return false;
+  if (report.iterations < settings.max_iterations) return true;
+  return report.residual_m > settings.impact_tolerance_m && report.iterations < settings.impact_max_iterations;
+}
 
 /// Impulses, one per contact (N·s); double whatever the grain precision, as sweeps to 1e-8 need.
 template <class MemorySpace>
@@ -124,9 +148,16 @@ struct ProjectionWorkspace {
   typename ContactColouring<MemorySpace>::IndexView start_colour;
 };
 
-KOKKOS_INLINE_FUNCTION double target_gap_m(double gap_m, double overlap_recovery) {
-  return gap_m >= 0.0 ? gap_m : overlap_recovery * gap_m;
-}
+/// The gap g⁺_c a contact may have at the end of the step (see the top of this header).
+struct TargetGap {
+  double recovery;            ///< overlap_recovery
+  double largest_recovery_m;  ///< max_recovery_speed_mps · Δt
+  explicit TargetGap(const ProjectionSettings& s)
+      : recovery(s.overlap_recovery), largest_recovery_m(s.max_recovery_speed_mps * s.dt_s) {}
+  KOKKOS_INLINE_FUNCTION double operator()(double gap_m) const {
+    return gap_m >= 0.0 ? gap_m : max_of(recovery * gap_m, -largest_recovery_m);
+  }
+};
 
 /// u_c = n_c·(v_i − v_j), v_j = 0 for a wall; `contacts` is a Contacts or any record with its
 /// first, second and normal.
@@ -210,9 +241,8 @@ KOKKOS_INLINE_FUNCTION void track_change(const Record& contacts, int c, double o
 /// a Contacts or a ColourOrderedContacts.
 template <class Record, class Velocity>
 KOKKOS_INLINE_FUNCTION double projected_impulse(const Record& contacts, const Velocity& velocity, double impulse, int c,
-                                                double inv_dt, double recovery, double omega) {
-  const double residual_mps =
-      target_gap_m(contacts.gap_m(c), recovery) * inv_dt + normal_velocity_mps(contacts, velocity, c);
+                                                double inv_dt, const TargetGap& target_gap, double omega) {
+  const double residual_mps = target_gap(contacts.gap_m(c)) * inv_dt + normal_velocity_mps(contacts, velocity, c);
   return max_of(0.0, impulse - omega * residual_mps / double(contacts.inv_mass_sum_per_kg(c)));
 }
 
@@ -220,14 +250,15 @@ template <class ExecSpace, class Mem>
 SweepChange jacobi_sweep(const Contacts<Mem>& contacts, const typename Grains<Mem>::Scalar& inv_mass,
                          const typename Grains<Mem>::Vector& free_velocity, const ImpulseView<Mem>& impulse,
                          const typename Grains<Mem>::Vector& velocity, const ProjectionSettings& settings) {
-  const double inv_dt = 1.0 / settings.dt_s, recovery = settings.overlap_recovery;
+  const double inv_dt = 1.0 / settings.dt_s;
+  const TargetGap target_gap(settings);
   const double omega = settings.jacobi_relaxation, inv_omega = 1.0 / omega;
   SweepChange change;
   Kokkos::parallel_reduce(
       std::string("grt::project_contacts::jacobi"), Kokkos::RangePolicy<ExecSpace>(0, contacts.count),
       KOKKOS_LAMBDA(const int c, double& largest_change, double& largest_impulse, double& largest_correction) {
         const double old = impulse(c);
-        const double updated = projected_impulse(contacts, velocity, old, c, inv_dt, recovery, omega);
+        const double updated = projected_impulse(contacts, velocity, old, c, inv_dt, target_gap, omega);
         impulse(c) = updated;
         track_change(contacts, c, old, updated, inv_omega, largest_change, largest_impulse, largest_correction);
       },
@@ -273,10 +304,12 @@ void colour_order(const Contacts<Mem>& contacts, const ContactColouring<Mem>& co
 
 /// The constants of a Gauss–Seidel update.
 struct GaussSeidelConstants {
-  double inv_dt, recovery, omega, inv_omega;
+  double inv_dt;
+  TargetGap target_gap;
+  double omega, inv_omega;
   explicit GaussSeidelConstants(const ProjectionSettings& s)
       : inv_dt(1.0 / s.dt_s),
-        recovery(s.overlap_recovery),
+        target_gap(s),
         omega(s.gauss_seidel_relaxation),
         inv_omega(1.0 / s.gauss_seidel_relaxation) {}
 };
@@ -290,7 +323,7 @@ KOKKOS_INLINE_FUNCTION void gauss_seidel_update(const ColourOrderedContacts<Mem>
                                                 const GaussSeidelConstants& k, double& largest_change,
                                                 double& largest_impulse, double& largest_correction) {
   const double old = contacts.impulse(p);
-  const double updated = projected_impulse(contacts, velocity, old, p, k.inv_dt, k.recovery, k.omega);
+  const double updated = projected_impulse(contacts, velocity, old, p, k.inv_dt, k.target_gap, k.omega);
   contacts.impulse(p) = updated;
   const double dx = (updated - old) * double(contacts.normal(p, 0));
   const double dy = (updated - old) * double(contacts.normal(p, 1));
@@ -338,8 +371,7 @@ inline bool record_sweep(ProjectionReport& report, const SweepChange& change, co
   report.residual_m = change.largest_correction_mps * settings.dt_s;
   report.relative_impulse_change = change.relative();
   report.converged = report.residual_m <= settings.residual_tolerance_m;
-  if (!std::isfinite(report.residual_m)) return false;  // diverged (Jacobi with too large ω)
-  return !report.converged && report.iterations < settings.max_iterations;
+  return iterations_left(report, settings);
 }
 
 /// Gauss–Seidel sweeps with a launch per colour and sweep: what a GPU runs.
@@ -396,13 +428,13 @@ void gauss_seidel_sweeps_in_one_region(const ProjectionWorkspace<Mem>& workspace
 template <class ExecSpace, class Mem>
 double max_gap_violation_m(const Contacts<Mem>& contacts, const typename Grains<Mem>::Vector& velocity,
                            const ProjectionSettings& settings) {
-  const double dt = settings.dt_s, recovery = settings.overlap_recovery;
+  const double dt = settings.dt_s;
+  const TargetGap target_gap(settings);
   double violation = 0.0;
   Kokkos::parallel_reduce(
       "grt::project_contacts::violation", Kokkos::RangePolicy<ExecSpace>(0, contacts.count),
       KOKKOS_LAMBDA(const int c, double& largest) {
-        const double predicted =
-            target_gap_m(contacts.gap_m(c), recovery) + dt * normal_velocity_mps(contacts, velocity, c);
+        const double predicted = target_gap(contacts.gap_m(c)) + dt * normal_velocity_mps(contacts, velocity, c);
         largest = max_of(largest, -predicted);
       },
       Kokkos::Max<double>(violation));

@@ -203,6 +203,45 @@ TYPED_TEST(ContactProjection, OverlapIsRemovedByTheRecoveryFractionPerStep) {
   }
 }
 
+TYPED_TEST(ContactProjection, OverlapRecoveryIsBoundedInSpeed) {
+  // r δ/Δt would be 0.25 · 0.05 d / 2e-5 s = 0.09 m/s: the bound of 0.01 m/s holds it.
+  const double overlap_m = 0.05 * d_m, max_recovery_mps = 0.01;
+  HostGrains g;
+  g.add(0.5e-3, 0.5 * d_m - overlap_m, d_m);
+  for (const auto scheme : all_schemes) {
+    auto p = settings(scheme);
+    p.overlap_recovery = 0.25;
+    p.max_recovery_speed_mps = max_recovery_mps;
+    const auto s = solve<TypeParam>(g, box(1e-3, 1e-3), p);
+    EXPECT_NEAR(s.vy[0], max_recovery_mps, 1e-12 * max_recovery_mps);
+  }
+}
+
+TYPED_TEST(ContactProjection, ImpactSolveGoesOnPastTheCapToTheImpactTolerance) {
+  // A touching column of 40 grains falls onto the floor at 1 m/s: stopping it takes the impulse
+  // through all 40 contacts, which 5 iterations of any scheme cannot. Past the cap the solve
+  // goes on while its residual is above the impact tolerance, and no further.
+  HostGrains g;
+  const double fall_mps = 1.0;
+  for (int k = 0; k < 40; ++k) g.add(0.5e-3, (0.5 + k) * d_m, d_m, 0.0, -fall_mps);
+  const double impact_tolerance_m = 1e-3 * fall_mps * dt_s;
+  for (const auto scheme : all_schemes) {
+    SCOPED_TRACE(int(scheme));
+    auto p = settings(scheme, 1e-14, 5);
+    const auto capped = solve<TypeParam>(g, box(1e-3, 0.1), p);
+    EXPECT_EQ(capped.report.iterations, 5);
+    EXPECT_GT(capped.report.residual_m, impact_tolerance_m);
+    p.impact_tolerance_m = impact_tolerance_m;
+    p.impact_max_iterations = 100000;
+    const auto impact = solve<TypeParam>(g, box(1e-3, 0.1), p);
+    EXPECT_GT(impact.report.iterations, 5);
+    EXPECT_FALSE(impact.report.converged);
+    EXPECT_LE(impact.report.residual_m, impact_tolerance_m);
+    p.impact_max_iterations = 8;
+    EXPECT_EQ(solve<TypeParam>(g, box(1e-3, 0.1), p).report.iterations, 8);
+  }
+}
+
 TYPED_TEST(ContactProjection, HeadOnGrainsMeetPerfectlyInelastically) {
   // Grain 0 (left) and the heavier grain 1 (right) approach along x; the gap would close.
   const double d0 = d_m, d1 = 1.3 * d_m, v0 = 0.2, v1 = -0.1;

@@ -338,9 +338,12 @@ grt::Scene random_scene(std::mt19937_64& rng) {
   s.contacts.relaxation = uniform(0.1, 1.9);
   s.contacts.tolerance_d = uniform(1e-8, 0.1);
   s.contacts.max_iterations = integer(1, 100000);
+  s.contacts.impact_max_iterations = integer(1, 100000);
   s.contacts.alert_distance_d = uniform(0, 1);
   s.contacts.overlap_recovery = uniform(0.01, 1.0);
   s.contacts.max_overlap_d = uniform(0.01, 1.0);
+  s.contacts.max_recovery_speed_m_s = uniform(1e-4, 1.0);
+  s.contacts.impact_tolerance_d = uniform(1e-6, 0.1);
   const grt::PressureMethod methods[] = {grt::PressureMethod::multigrid, grt::PressureMethod::mgcg,
                                          grt::PressureMethod::gauss_seidel, grt::PressureMethod::jacobi};
   s.pressure.method = methods[integer(0, 3)];
@@ -393,6 +396,9 @@ void expect_identical(const grt::Scene& a, const grt::Scene& b) {
   EXPECT_EQ(a.contacts.alert_distance_d, b.contacts.alert_distance_d);
   EXPECT_EQ(a.contacts.overlap_recovery, b.contacts.overlap_recovery);
   EXPECT_EQ(a.contacts.max_overlap_d, b.contacts.max_overlap_d);
+  EXPECT_EQ(a.contacts.max_recovery_speed_m_s, b.contacts.max_recovery_speed_m_s);
+  EXPECT_EQ(a.contacts.impact_tolerance_d, b.contacts.impact_tolerance_d);
+  EXPECT_EQ(a.contacts.impact_max_iterations, b.contacts.impact_max_iterations);
   EXPECT_EQ(a.pressure.method, b.pressure.method);
   EXPECT_EQ(a.pressure.tolerance, b.pressure.tolerance);
   EXPECT_EQ(a.pressure.max_iterations, b.pressure.max_iterations);
@@ -433,7 +439,7 @@ TEST(Scene, ToTomlWritesEveryKey) {
     EXPECT_NE(text.find(line, at), std::string::npos) << key << " missing in\n" << text;
   }
   // A new key must be added to random_scene and expect_identical above, and to docs/scenes.md.
-  EXPECT_EQ(grt::scene_keys().size(), 45u);
+  EXPECT_EQ(grt::scene_keys().size(), 48u);
 }
 
 TEST(Scene, EqualityNoticesChanges) {

@@ -51,8 +51,11 @@ ContactStageSettings contact_settings(const Scene& scene, const std::vector<T>& 
   s.alert_distance_m = scene.contacts.alert_distance_d * scene.grains.diameter_m;
   s.projection.scheme = projection_scheme(scene.contacts.scheme);
   s.projection.overlap_recovery = scene.contacts.overlap_recovery;
+  s.projection.max_recovery_speed_mps = scene.contacts.max_recovery_speed_m_s;
   s.projection.residual_tolerance_m = scene.contacts.tolerance_d * scene.grains.diameter_m;
   s.projection.max_iterations = int(scene.contacts.max_iterations);
+  s.projection.impact_tolerance_m = scene.contacts.impact_tolerance_d * scene.grains.diameter_m;
+  s.projection.impact_max_iterations = int(scene.contacts.impact_max_iterations);
   // The scene's one relaxation factor belongs to the scheme it selects (APGD has none).
   s.projection.jacobi_relaxation = scene.contacts.relaxation;
   s.projection.gauss_seidel_relaxation = scene.contacts.relaxation;

@@ -90,12 +90,15 @@ struct Scene {
   };
   struct Contacts {
     ContactScheme scheme = ContactScheme::apgd;
-    double relaxation = 1.0;           ///< factor on each impulse update
-    double tolerance_d = 1e-5;         ///< natural residual × Δt of a sweep, in mean diameters
-    std::int64_t max_iterations = 40;  ///< sweeps (APGD: iterations) per step
-    double alert_distance_d = 0.4;     ///< contacts are pairs with gap below this
-    double overlap_recovery = 0.2;     ///< fraction of an overlap removed per step
-    double max_overlap_d = 0.2;        ///< an overlap above this stops the run as failed
+    double relaxation = 1.0;                    ///< factor on each impulse update
+    double tolerance_d = 1e-5;                  ///< natural residual × Δt of a sweep, in mean diameters
+    std::int64_t max_iterations = 40;           ///< sweeps (APGD: iterations) per step
+    double impact_tolerance_d = 1e-3;           ///< a residual above this at max_iterations is an impact
+    std::int64_t impact_max_iterations = 1000;  ///< an impact's solve goes on up to this
+    double alert_distance_d = 0.4;              ///< contacts are pairs with gap below this
+    double overlap_recovery = 0.2;              ///< fraction of an overlap removed per step
+    double max_recovery_speed_m_s = 0.01;       ///< the separation rate of an overlap's recovery at most
+    double max_overlap_d = 0.2;                 ///< an overlap above this stops the run as failed
   };
   struct Pressure {
     PressureMethod method = PressureMethod::mgcg;

@@ -129,8 +129,11 @@ void for_each_field(Visitor&& visit) {
   GRT_SCENE_FIELD(contacts.relaxation, over_relaxation);
   GRT_SCENE_FIELD(contacts.tolerance_d, open_unit);
   GRT_SCENE_FIELD(contacts.max_iterations, at_least_one);
+  GRT_SCENE_FIELD(contacts.impact_tolerance_d, open_unit);
+  GRT_SCENE_FIELD(contacts.impact_max_iterations, at_least_one);
   GRT_SCENE_FIELD(contacts.alert_distance_d, closed_unit);
   GRT_SCENE_FIELD(contacts.overlap_recovery, up_to_one);
+  GRT_SCENE_FIELD(contacts.max_recovery_speed_m_s, positive);
   GRT_SCENE_FIELD(contacts.max_overlap_d, positive);
 
   GRT_SCENE_FIELD(pressure.method);
