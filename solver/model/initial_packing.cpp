@@ -43,6 +43,9 @@ Scene settling_scene(const Scene& scene) {
   s.contacts.alert_distance_d = scene.packing.alert_distance_d;
   s.contacts.scheme = ContactScheme::gauss_seidel;
   s.contacts.max_iterations = settling_sweeps;
+  // No solves past the cap (contacts.impact_tolerance_d): the settling is one long impact, the
+  // lattice compacting against the wall, and they made it 2× slower (docs/validation.md §5.4).
+  s.contacts.impact_max_iterations = settling_sweeps;
   s.contacts.relaxation = 1.0;
   return s;
 }
