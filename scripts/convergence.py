@@ -47,9 +47,9 @@ SWEEPS = [
     ("time.max_displacement_d+contacts.alert_distance_d", ["0.4,0.8", "0.2,0.4", "0.1,0.2", "0.05,0.1"], "0.2,0.4"),
     ("time.dt_max_s", ["4e-4", "2e-4", "1e-4", "5e-5"], "1e-4"),
     ("contacts.tolerance_d", ["1e-3", "1e-4", "1e-5"], "1e-5"),
-    ("contacts.max_iterations", ["20", "30", "40", "60", "100"], "40"),
+    ("contacts.max_iterations", ["20", "30", "40", "60", "100"], "30"),
     ("contacts.scheme+contacts.max_iterations+contacts.relaxation",
-     ['"apgd",40,1.0', '"gauss_seidel",50,1.0', '"gauss_seidel",40,1.0', '"gauss_seidel",50,1.6'], '"apgd",40,1.0'),
+     ['"apgd",30,1.0', '"gauss_seidel",50,1.0', '"gauss_seidel",40,1.0', '"gauss_seidel",50,1.6'], '"apgd",30,1.0'),
     ("pressure.tolerance", ["1e-3", "1e-5", "1e-8", "1e-11"], "1e-8"),
     ("gas.grid_spacing_d", ["4", "3", "2.5", "2", "1.5"], "2.5"),
 ]

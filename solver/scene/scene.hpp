@@ -92,7 +92,7 @@ struct Scene {
     ContactScheme scheme = ContactScheme::apgd;
     double relaxation = 1.0;                    ///< factor on each impulse update
     double tolerance_d = 1e-5;                  ///< natural residual × Δt of a sweep, in mean diameters
-    std::int64_t max_iterations = 40;           ///< sweeps (APGD: iterations) per step
+    std::int64_t max_iterations = 30;           ///< sweeps (APGD: iterations) per step
     double impact_tolerance_d = 1e-3;           ///< a residual above this at max_iterations is an impact
     std::int64_t impact_max_iterations = 1000;  ///< an impact's solve goes on up to this
     double alert_distance_d = 0.4;              ///< contacts are pairs with gap below this
