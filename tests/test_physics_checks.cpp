@@ -133,9 +133,10 @@ TEST(StaticPile, RestsWithTheGasOnWithoutOverpressure) {
 }
 
 TEST(StaticPile, DefaultContactsJitterButStayNearRest) {
-  // The default 40 APGD iterations leave the pile jittering (see tight_contacts): measured over
-  // 40 ms, |p'| up to 5.4e-3 of the weight pressure and displacements up to 7.2e-3 d (30
-  // iterations: 1.03e-2 d). Far from motion, which gives p' of the order of the weight pressure.
+  // The default 30 APGD iterations leave the pile jittering (see tight_contacts): measured over
+  // 40 ms, |p'| up to 9.6e-3 of the weight pressure and displacements up to 6.0e-3 d (40
+  // iterations: 6.6e-3, 4.7e-3 d). Far from motion, which gives p' of the order of the weight
+  // pressure.
   const RestRun run = rest_with_gas({}, 0.0, 0.04);
   record(run);
   EXPECT_LT(run.max_overpressure_Pa, 2e-2 * run.weight_pressure_Pa);
