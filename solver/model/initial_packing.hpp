@@ -35,13 +35,15 @@ using QuenchStart = std::function<void(const Simulation<ExecSpace>& settling)>;
 
 /// The scene of the settling: its own step and contact alert distance ([packing]), a step that
 /// grows only after converged contact solves, and Gauss–Seidel contacts (50 sweeps, ω = 1, no
-/// impact solves past them) whatever the flow's solver. With the flow's larger steps and capped solves (every solve at
-/// 1e5 grains), the paper's packing settles loose and uneven (docs/validation.md §5.1), and a
-/// pile rested so creeps 3× more (StaticPile in tests/test_physics_checks.cpp). The landing is an
-/// impact through the whole layer, which the sweeps stop within ~200 steps and APGD's 40
-/// iterations only over thousands (the paper's packing: kinetic energy 6.6 → 2.7 m̄ g d̄ per grain
-/// in 700 steps, against 5.8 → 0.014 in 180 with the sweeps). The flow from one packing does not
-/// depend on these choices.
+/// impact solves past them) whatever the flow's solver. With the flow's larger steps and capped
+/// solves (every solve at 1e5 grains), the paper's packing settles loose and uneven
+/// (docs/validation.md §5.1), and a pile rested so creeps 3× more (StaticPile in
+/// tests/test_physics_checks.cpp); settled by APGD with impact solves it crept 0.18 d̄ in 40 ms
+/// (docs/validation.md §5.4). The landing is an impact through the whole layer, which the
+/// sweeps stop within ~200 steps and APGD's 40 iterations (without impact solves) only over
+/// thousands (the paper's packing: kinetic energy 6.6 → 2.7 m̄ g d̄ per grain in 700 steps,
+/// against 5.8 → 0.014 in 180 with the sweeps). The flow from one packing does not depend on
+/// these choices.
 Scene settling_scene(const Scene& scene);
 
 /// Places and settles the grains of `scene` (seeded by grains.seed: reproducible). With
