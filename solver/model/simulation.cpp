@@ -137,6 +137,12 @@ std::vector<T> reordered_rows(const std::vector<T>& rows, const std::vector<int>
   return out;
 }
 
+/// Host rows of a per-grain View in slot order, grain g in row g; `numbers`: the grain in each slot.
+template <class View>
+std::vector<Real> rows_by_number(const View& values, const std::vector<int>& numbers) {
+  return reordered_rows(to_host_rows<Real>(values), numbers, false);
+}
+
 std::vector<int> inverse_order(const std::vector<int>& order) {
   std::vector<int> inverse(order.size());
   for (std::size_t k = 0; k < order.size(); ++k) inverse[std::size_t(order[k])] = int(k);
@@ -303,19 +309,13 @@ void Simulation<ExecSpace>::sort_grains() {
 }
 
 template <class ExecSpace>
-template <class View>
-std::vector<Real> Simulation<ExecSpace>::rows_by_number(const View& values) const {
-  return reordered_rows(to_host_rows<Real>(values), to_host_rows<int>(grain_number_), false);
-}
-
-template <class ExecSpace>
 std::vector<Real> Simulation<ExecSpace>::position_rows_m() const {
-  return rows_by_number(grains_.position_m);
+  return rows_by_number(grains_.position_m, to_host_rows<int>(grain_number_));
 }
 
 template <class ExecSpace>
 std::vector<Real> Simulation<ExecSpace>::velocity_rows_mps() const {
-  return rows_by_number(grains_.velocity_mps);
+  return rows_by_number(grains_.velocity_mps, to_host_rows<int>(grain_number_));
 }
 
 template <class ExecSpace>
@@ -373,10 +373,10 @@ SimulationSnapshot Simulation<ExecSpace>::snapshot() const {
   s.time_s = time_s_;
   s.last_dt_s = last_dt_s_;
   s.next_dt_s = next_dt_s_;
-  s.position_m = position_rows_m();
-  s.velocity_mps = velocity_rows_mps();
-  s.diameter_m = rows_by_number(grains_.diameter_m);
   s.slot_order = to_host_rows<int>(grain_number_);
+  s.position_m = rows_by_number(grains_.position_m, s.slot_order);
+  s.velocity_mps = rows_by_number(grains_.velocity_mps, s.slot_order);
+  s.diameter_m = rows_by_number(grains_.diameter_m, s.slot_order);
   s.contacts = renumbered(contacts_.memory(), s.slot_order);
   if (gas_) {
     s.overpressure_Pa = to_host_rows<double>(gas_->overpressure_Pa());

@@ -131,9 +131,6 @@ class Simulation {
   void restore_gas(const SimulationSnapshot& snapshot);
   /// Renumbers the slots in the order of the grains' cells, the warm-start contacts with them.
   void sort_grains();
-  /// Host rows of a per-grain View, grain g in row g.
-  template <class View>
-  std::vector<Real> rows_by_number(const View& values) const;
 
   Scene scene_;
   SimulationPhysics physics_;
