@@ -33,6 +33,7 @@ from matplotlib.ticker import LogLocator, NullFormatter, ScalarFormatter
 
 REFERENCE = {
     "contacts.scheme": '"gauss_seidel"',
+    "time.step_limit": '"fastest_grain"',
     "time.max_displacement_d": "0.05",
     "time.dt_max_s": "5e-5",
     "contacts.tolerance_d": "1e-6",
@@ -45,6 +46,7 @@ REFERENCE = {
 # must cover two grains each moving max_displacement_d towards each other.
 SWEEPS = [
     ("time.max_displacement_d+contacts.alert_distance_d", ["0.4,0.8", "0.2,0.4", "0.1,0.2", "0.05,0.1"], "0.2,0.4"),
+    ("time.step_limit", ['"closing_speed"', '"fastest_grain"'], '"closing_speed"'),
     ("time.dt_max_s", ["4e-4", "2e-4", "1e-4", "5e-5"], "1e-4"),
     ("contacts.tolerance_d", ["1e-3", "1e-4", "1e-5"], "1e-5"),
     ("contacts.max_iterations", ["20", "30", "40", "60", "100"], "30"),

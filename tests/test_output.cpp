@@ -120,6 +120,7 @@ grt::StepStats sample_stats(int step, std::size_t phases) {
   s.contact_residual_m = 1e-7 / (step + 1);
   s.contact_gap_violation_m = 1e-8 / (step + 2);
   s.max_speed_mps = 0.01 * step;
+  s.max_closing_speed_mps = 0.005 * step;
   s.pressure_iterations = 3 * step;
   s.pressure_residual = 1e-10 * step;
   s.max_overlap_m = 1e-9 * step;
@@ -253,6 +254,7 @@ TEST(OutputFile, WritesOneStatsRowPerStep) {
   const auto contact_residual = file.read<double>("/stats/contact_residual_m");
   const auto gap_violation = file.read<double>("/stats/contact_gap_violation_m");
   const auto max_speed = file.read<double>("/stats/max_speed_mps");
+  const auto max_closing_speed = file.read<double>("/stats/max_closing_speed_mps");
   const auto pressure_iterations = file.read<std::int32_t>("/stats/pressure_iterations");
   const auto pressure_residual = file.read<double>("/stats/pressure_residual");
   const auto max_overlap = file.read<double>("/stats/max_overlap_m");
@@ -267,6 +269,7 @@ TEST(OutputFile, WritesOneStatsRowPerStep) {
     EXPECT_EQ(contact_residual[s], expected.contact_residual_m);
     EXPECT_EQ(gap_violation[s], expected.contact_gap_violation_m);
     EXPECT_EQ(max_speed[s], expected.max_speed_mps);
+    EXPECT_EQ(max_closing_speed[s], expected.max_closing_speed_mps);
     EXPECT_EQ(pressure_iterations[s], expected.pressure_iterations);
     EXPECT_EQ(pressure_residual[s], expected.pressure_residual);
     EXPECT_EQ(max_overlap[s], expected.max_overlap_m);

@@ -141,6 +141,7 @@ TEST(Scene, EveryBadValueIsRejectedWithItsKeyLineAndWhatIsAllowed) {
       {"pressure.method", "\"cg\"", "\"multigrid\", \"mgcg\", \"gauss_seidel\", \"jacobi\""},
       {"gas.solid_fraction_conversion", "\"volume\"", "\"monolayer\", \"area\""},
       {"time.dt_mode", "\"variable\"", "\"fixed\", \"adaptive\""},
+      {"time.step_limit", "\"slowest_grain\"", "\"closing_speed\", \"fastest_grain\""},
       // unknown keys
       {"grains.diamter_m", "1e-4", "unknown key; in [grains] allowed: count,"},
       {"grains.diamter_m", "1e-4", "(did you mean diameter_m?)"},
@@ -330,6 +331,7 @@ grt::Scene random_scene(std::mt19937_64& rng) {
   s.time.dt_max_s = uniform(1e-5, 1e-3);
   s.time.dt_s = uniform(s.time.dt_min_s, s.time.dt_max_s);
   s.time.max_displacement_d = uniform(0.01, 1.0);
+  s.time.step_limit = coin() ? grt::StepLimit::closing_speed : grt::StepLimit::fastest_grain;
   s.time.growth_max_violation_d = uniform(0, 1);
   s.time.max_steps_at_dt_min = integer(1, 100000);
   const grt::ContactScheme schemes[] = {grt::ContactScheme::gauss_seidel, grt::ContactScheme::jacobi,
@@ -387,6 +389,7 @@ void expect_identical(const grt::Scene& a, const grt::Scene& b) {
   EXPECT_EQ(a.time.dt_min_s, b.time.dt_min_s);
   EXPECT_EQ(a.time.dt_max_s, b.time.dt_max_s);
   EXPECT_EQ(a.time.max_displacement_d, b.time.max_displacement_d);
+  EXPECT_EQ(a.time.step_limit, b.time.step_limit);
   EXPECT_EQ(a.time.growth_max_violation_d, b.time.growth_max_violation_d);
   EXPECT_EQ(a.time.max_steps_at_dt_min, b.time.max_steps_at_dt_min);
   EXPECT_EQ(a.contacts.scheme, b.contacts.scheme);
@@ -439,7 +442,7 @@ TEST(Scene, ToTomlWritesEveryKey) {
     EXPECT_NE(text.find(line, at), std::string::npos) << key << " missing in\n" << text;
   }
   // A new key must be added to random_scene and expect_identical above, and to docs/scenes.md.
-  EXPECT_EQ(grt::scene_keys().size(), 48u);
+  EXPECT_EQ(grt::scene_keys().size(), 49u);
 }
 
 TEST(Scene, EqualityNoticesChanges) {

@@ -257,9 +257,10 @@ grt::SimulationSnapshot three_grains(const grt::Scene& scene, double speed_mps) 
 }  // namespace
 
 TEST(TimeStepControl, SaysWhichLimitHoldsTheStepAtItsFloor) {
-  const grt::Scene scene = small_scene();  // dt in [1e-7, 1e-4] s, 0.2 d per step
+  // dt in [1e-7, 1e-4] s, 0.2 d per step of the fastest grain
+  const grt::Scene scene = small_scene({"time.step_limit=\"fastest_grain\""});
   const double d_min = 140e-6;
-  const grt::TimeStepControl control(scene.time, d_min);
+  const grt::TimeStepControl control(scene.time, d_min, 0.0);
   const double dt_min = scene.time.dt_min_s;
   const grt::ContactSolveSummary converged{true, 0.0};
   // 0.2 · 140 µm at 600 m/s asks for 4.7e-8 s, below the floor.
@@ -282,16 +283,76 @@ TEST(TimeStepControl, SaysWhichLimitHoldsTheStepAtItsFloor) {
   // is that of ten times the speed.
   EXPECT_DOUBLE_EQ(control.next_step(1e-5, {0.1, 1.0}, converged).dt_s, 0.2 * d_min / 10.0);
   EXPECT_DOUBLE_EQ(control.next_step(1e-5, {1.0, 0.1}, converged).dt_s, std::min(1.25e-5, 0.2 * d_min / 0.1));
-  const grt::TimeStepControl pinned(small_scene({"time.dt_max_s=1e-7", "time.dt_s=1e-7"}).time, d_min);
+  const grt::TimeStepControl pinned(small_scene({"time.dt_max_s=1e-7", "time.dt_s=1e-7"}).time, d_min, 0.0);
   EXPECT_TRUE(pinned.next_step(dt_min, {600.0, 600.0}, {false, 1.0}).held_at_dt_min_by.empty());
-  const grt::TimeStepControl fixed(small_scene({"time.dt_mode=\"fixed\""}).time, d_min);
+  const grt::TimeStepControl fixed(small_scene({"time.dt_mode=\"fixed\""}).time, d_min, 0.0);
   EXPECT_TRUE(fixed.next_step(2e-5, {600.0, 600.0}, {false, 1.0}).held_at_dt_min_by.empty());
+}
+
+TEST(TimeStepControl, TheClosingSpeedLimitBoundsWhatGrainsWithinReachCloseAndTheFastestGrainTheFarGap) {
+  const grt::Scene scene = small_scene({"time.dt_max_s=1"});  // 0.2 d per step, the closing-speed limit
+  const double d_min = 140e-6, far_gap_m = 2.0 * d_min;
+  const grt::TimeStepControl control(scene.time, d_min, far_gap_m);
+  ASSERT_TRUE(control.uses_closing_speed());
+  const grt::ContactSolveSummary converged{true, 0.0};
+  // Grains within reach closing at 0.5 m/s may close 0.4 d in the step, while the fastest grain
+  // at 1 m/s keeps within half the far gap.
+  EXPECT_DOUBLE_EQ(control.next_step(1.0, {1.0, 1.0, 0.5}, converged).dt_s, 0.4 * d_min / 0.5);
+  // A fast grain with nothing within reach: the far gap holds the step.
+  EXPECT_DOUBLE_EQ(control.next_step(1.0, {10.0, 10.0, 0.1}, converged).dt_s, 0.5 * far_gap_m / 10.0);
+  // Nothing closing and nothing moving: only the growth limits the step.
+  EXPECT_DOUBLE_EQ(control.next_step(0.5, {0.0, 0.0, 0.0}, converged).dt_s, 0.625);
+  // The fastest grain's growth in the step extrapolates the closing speed too; beyond 5 %, the
+  // velocities are not taken to persist and the fastest grain's limit holds.
+  EXPECT_DOUBLE_EQ(control.next_step(1.0, {0.98, 1.0, 0.5}, converged).dt_s, 0.4 * d_min / (0.5 / 0.98));
+  EXPECT_DOUBLE_EQ(control.next_step(1.0, {0.1, 1.0, 0.5}, converged).dt_s, 0.2 * d_min / 10.0);
+  // Held at the floor, the message names the closing speed.
+  const grt::NextStep held = control.next_step(1e-7, {1.0, 1.0, 1000.0}, converged);
+  EXPECT_EQ(held.dt_s, scene.time.dt_min_s);
+  EXPECT_NE(held.held_at_dt_min_by.find("close at up to 1e+03 m/s"), std::string::npos) << held.held_at_dt_min_by;
+}
+
+TEST(Simulation, AClusterMovingAsOneIsNotHeldByItsSpeedButAPairClosingIs) {
+  // Ten touching grains in a row at mid-height moving at 0.5 m/s to the right, gas and gravity
+  // off: the fastest-grain limit keeps 0.2 d per step, 5.6e-5 s; nothing closes, so the
+  // closing-speed limit lets the step grow to dt_max (1e-4 s), and the row stays a row.
+  grt::Scene scene = small_scene({"gas.enabled=false", "gravity.y_m_s2=-1e-9", "time.dt_s=2e-5"});
+  grt::SimulationSnapshot row;
+  row.next_dt_s = scene.time.dt_s;
+  for (int i = 0; i < 10; ++i) {
+    row.position_m.insert(row.position_m.end(), {grt::Real(0.5e-3 + 140e-6 * i), grt::Real(2e-3)});
+    row.velocity_mps.insert(row.velocity_mps.end(), {grt::Real(0.5), grt::Real(0.0)});
+    row.diameter_m.push_back(grt::Real(140e-6));
+  }
+  for (const char* limit : {"closing_speed", "fastest_grain"}) {
+    const grt::Scene s = small_scene({"gas.enabled=false", "gravity.y_m_s2=-1e-9", "time.dt_s=2e-5",
+                                      std::string("time.step_limit=\"") + limit + "\""});
+    grt::Simulation<Space> sim(s, grt::SimulationPhysics::of(s), row);
+    for (int k = 0; k < 12; ++k) sim.advance();
+    const double expected_dt_s = std::string(limit) == "closing_speed" ? 1e-4 : 0.2 * 140e-6 / 0.5;
+    EXPECT_NEAR(sim.next_dt_s(), expected_dt_s, 1e-3 * expected_dt_s) << limit;
+    EXPECT_LT(sim.contacts().max_overlap_m(), 1e-9) << limit;
+  }
+  // Two grains closing at 1 m/s, 2 d apart: the step closes at most 0.4 d of their gap, and
+  // they meet without overlapping beyond the contact tolerance.
+  grt::SimulationSnapshot pair;
+  pair.next_dt_s = scene.time.dt_s;
+  pair.position_m = {grt::Real(1.3e-3), grt::Real(2e-3), grt::Real(1.3e-3 + 3 * 140e-6), grt::Real(2e-3)};
+  pair.velocity_mps = {grt::Real(0.5), grt::Real(0.0), grt::Real(-0.5), grt::Real(0.0)};
+  pair.diameter_m = {grt::Real(140e-6), grt::Real(140e-6)};
+  grt::Simulation<Space> sim(scene, grt::SimulationPhysics::of(scene), pair);
+  for (int k = 0; k < 20; ++k) {
+    const grt::StepReport r = sim.advance();
+    EXPECT_LE(r.next_dt_s, 0.4 * 140e-6 / r.max_closing_speed_mps * (1 + 1e-12)) << "step " << r.step;
+    EXPECT_LT(r.max_overlap_m, 1e-3 * 140e-6) << "step " << r.step;
+  }
 }
 
 TEST(Simulation, AStepHeldAtItsFloorFailsAfterMaxStepsAtDtMinNamingTheLimitAndTheGrain) {
   // Grain 1 at 300 m/s: the displacement limit asks for 4.7e-8 s < dt_min = 1e-7 s every step
   // (it moves 0.2 d per step, far from any wall and grain in 4 steps).
-  const grt::Scene scene = small_scene({"gas.enabled=false", "time.max_steps_at_dt_min=4", "time.dt_s=1e-7"});
+  const grt::Scene scene = small_scene(
+      {"gas.enabled=false", "time.max_steps_at_dt_min=4", "time.dt_s=1e-7", "time.step_limit=\"fastest_grain\""});
   grt::Simulation<Space> sim(scene, grt::SimulationPhysics::of(scene), three_grains(scene, 300.0));
   for (int s = 0; s < 3; ++s) ASSERT_NO_THROW(sim.advance()) << "step " << s + 1;
   try {
@@ -311,7 +372,8 @@ TEST(Simulation, AnImpactThatHoldsTheStepAtItsFloorBrieflyLetsTheRunGoOn) {
   // Grain 1 at 300 m/s, 50 µm below the top wall: held at dt_min while it flies (0.2 d per
   // step), then the perfectly inelastic wall stops it and the step grows again; with a bound of
   // 3 steps in a row the run goes on.
-  const grt::Scene scene = small_scene({"gas.enabled=false", "time.max_steps_at_dt_min=3", "time.dt_s=1e-7"});
+  const grt::Scene scene = small_scene(
+      {"gas.enabled=false", "time.max_steps_at_dt_min=3", "time.dt_s=1e-7", "time.step_limit=\"fastest_grain\""});
   grt::SimulationSnapshot start = three_grains(scene, 300.0);
   start.position_m[3] = scene.cell.height_m - 70e-6 - 50e-6;
   grt::Simulation<Space> sim(scene, grt::SimulationPhysics::of(scene), start);

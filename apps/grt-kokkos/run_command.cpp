@@ -222,6 +222,7 @@ class Run {
     stats.time_s = r.time_s;
     stats.dt_s = r.dt_s;
     stats.max_speed_mps = r.health.max_speed_mps;
+    stats.max_closing_speed_mps = r.max_closing_speed_mps;
     stats.contact_iterations = r.contacts.iterations;
     stats.contact_residual_m = r.contacts.residual_m;
     stats.contact_gap_violation_m = r.contacts.max_gap_violation_m;

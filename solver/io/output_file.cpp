@@ -144,8 +144,8 @@ AnalysisRecord analysis_record(double time_s, std::int64_t step, const FrameAnal
 /// /stats rows not yet in the file, one vector per column.
 struct OutputFile::StatsColumns {
   std::vector<std::int64_t> step;
-  std::vector<double> time_s, dt_s, max_speed_mps, contact_residual_m, contact_gap_violation_m, pressure_residual,
-      max_overlap_m, gas_content_Pa_m2;
+  std::vector<double> time_s, dt_s, max_speed_mps, max_closing_speed_mps, contact_residual_m, contact_gap_violation_m,
+      pressure_residual, max_overlap_m, gas_content_Pa_m2;
   std::vector<std::int32_t> contact_iterations, pressure_iterations;
   std::vector<double> phase_wall_time_s;  // rows × phases
 
@@ -243,6 +243,10 @@ void OutputFile::write_header(const OutputSetup& setup) {
   datasets.create<double>("/stats/dt_s", {}, "s", "time step, (step)");
   datasets.create<double>("/stats/max_speed_mps", {}, "m/s",
                           "speed of the fastest grain after the step, which bounds the next adaptive step, (step)");
+  datasets.create<double>("/stats/max_closing_speed_mps", {}, "m/s",
+                          "largest closing speed of grains within reach of each other or of a wall after the step, "
+                          "which bounds the next adaptive step with time.step_limit = closing_speed; NaN with "
+                          "fastest_grain, (step)");
   datasets.create<std::int32_t>("/stats/contact_iterations", {}, "1", "contact sweeps, (step)");
   datasets.create<double>("/stats/contact_residual_m", {}, "m",
                           "natural residual of the last contact sweep times the step: the largest gap error, (step)");
@@ -297,6 +301,7 @@ void OutputFile::append_step_stats(const StepStats& stats) {
   rows.time_s.push_back(stats.time_s);
   rows.dt_s.push_back(stats.dt_s);
   rows.max_speed_mps.push_back(stats.max_speed_mps);
+  rows.max_closing_speed_mps.push_back(stats.max_closing_speed_mps);
   rows.contact_iterations.push_back(stats.contact_iterations);
   rows.contact_residual_m.push_back(stats.contact_residual_m);
   rows.contact_gap_violation_m.push_back(stats.contact_gap_violation_m);
@@ -320,6 +325,7 @@ void OutputFile::write_pending_stats() {
   datasets.append("/stats/time_s", rows.time_s.data(), count);
   datasets.append("/stats/dt_s", rows.dt_s.data(), count);
   datasets.append("/stats/max_speed_mps", rows.max_speed_mps.data(), count);
+  datasets.append("/stats/max_closing_speed_mps", rows.max_closing_speed_mps.data(), count);
   datasets.append("/stats/contact_iterations", rows.contact_iterations.data(), count);
   datasets.append("/stats/contact_residual_m", rows.contact_residual_m.data(), count);
   datasets.append("/stats/contact_gap_violation_m", rows.contact_gap_violation_m.data(), count);

@@ -84,6 +84,8 @@ struct StepStats {
   double time_s = 0.0;  ///< simulated time at the end of the step
   double dt_s = 0.0;
   double max_speed_mps = 0.0;  ///< of the fastest grain after the step
+  /// of grains within reach of each other or of a wall, after the step; NaN if the step limit does not use it
+  double max_closing_speed_mps = std::numeric_limits<double>::quiet_NaN();
   std::int32_t contact_iterations = 0;
   double contact_residual_m = 0.0;       ///< natural residual × Δt of the last sweep (m)
   double contact_gap_violation_m = 0.0;  ///< largest overlap beyond its target left by the solve (m)

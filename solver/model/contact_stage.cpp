@@ -39,10 +39,18 @@ ContactStage<ExecSpace>::ContactStage(const ContactStageSettings& settings)
                                settings.max_diameter_m + settings.alert_distance_m)) {}
 
 template <class ExecSpace>
+const CellBins<typename ExecSpace::memory_space>& ContactStage<ExecSpace>::bin(const Grains<Mem>& grains) {
+  bin_grains<ExecSpace>(grains.position_m, cells_, bins_);
+  bins_current_ = true;
+  return bins_;
+}
+
+template <class ExecSpace>
 void ContactStage<ExecSpace>::detect(const Grains<Mem>& grains) {
   std::swap(current_, previous_);
   std::swap(impulse_, previous_impulse_);
-  bin_grains<ExecSpace>(grains.position_m, cells_, bins_);
+  if (!bins_current_) bin_grains<ExecSpace>(grains.position_m, cells_, bins_);
+  bins_current_ = false;
   const DetectionSettings detection{settings_.width_m, settings_.height_m, settings_.alert_distance_m};
   detect_contacts<ExecSpace>(grains, bins_, detection, current_, detection_workspace_);
   warm_start_impulses<ExecSpace>(previous_, previous_impulse_, current_, impulse_);
@@ -109,6 +117,7 @@ ContactMemory ContactStage<ExecSpace>::memory() const {
 template <class ExecSpace>
 void ContactStage<ExecSpace>::restore(const ContactMemory& memory) {
   const int n = int(memory.key.size());
+  bins_current_ = false;  // the grains were renumbered, or are new
   // The restored list has no per-grain offsets, so the next warm start searches all of it
   // (it is sorted by key, as detection stores it): the same impulses and colours as an
   // uninterrupted run.

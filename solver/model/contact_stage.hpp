@@ -40,8 +40,11 @@ class ContactStage {
 
   explicit ContactStage(const ContactStageSettings& settings);
 
-  /// Bins the grains and finds their contacts; warm-starts the impulses and the colouring from
-  /// the last call.
+  /// Bins the grains at their present positions. The next detect() uses these bins instead of
+  /// binning again, so nothing may move the grains in between (restore() forgets them).
+  const CellBins<Mem>& bin(const Grains<Mem>& grains);
+  /// Bins the grains (unless bin() just did) and finds their contacts; warm-starts the impulses
+  /// and the colouring from the last call.
   void detect(const Grains<Mem>& grains);
 
   /// Solves the contact impulses for free velocities `free_velocity_mps` over `dt_s`, writing
@@ -66,6 +69,7 @@ class ContactStage {
   ContactStageSettings settings_;
   CellGrid cells_;
   CellBins<Mem> bins_;
+  bool bins_current_ = false;  ///< bins_ hold the grains where they are (bin() since the last detect())
   Contacts<Mem> current_, previous_;
   DetectionWorkspace<Mem> detection_workspace_;
   ImpulseView<Mem> impulse_, previous_impulse_;

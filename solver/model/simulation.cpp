@@ -171,7 +171,7 @@ SimulationSnapshot snapshot_at_rest(const Scene& scene, const PlacedGrains& plac
   GrainRows rows = grain_rows(placed);
   SimulationSnapshot s;
   s.velocity_mps.assign(rows.position_m.size(), Real(0));
-  s.next_dt_s = TimeStepControl(scene.time, diameter_range(rows.diameter_m).first).first_dt_s();
+  s.next_dt_s = TimeStepControl(scene.time, diameter_range(rows.diameter_m).first, 0.0).first_dt_s();
   s.position_m = std::move(rows.position_m);
   s.diameter_m = std::move(rows.diameter_m);
   return s;
@@ -202,7 +202,8 @@ Simulation<ExecSpace>::Simulation(const Scene& scene, const SimulationPhysics& p
     : scene_(scene),
       physics_(physics),
       contacts_(contact_settings(scene, s.diameter_m)),
-      dt_control_(scene.time, diameter_range(s.diameter_m).first),
+      dt_control_(scene.time, diameter_range(s.diameter_m).first,
+                  far_gap_m(contacts_.cells(), diameter_range(s.diameter_m).second)),
       timer_(phase_names),
       step_(s.step),
       time_s_(s.time_s),
@@ -276,6 +277,11 @@ StepReport Simulation<ExecSpace>::advance() {
   });
   timer_.time("contact sweeps", [&] { report.contacts = contacts_.project(grains_, free_velocity_, dt, report.step); });
   timer_.time("integration", [&] { advance_positions<ExecSpace>(grains_.position_m, grains_.velocity_mps, dt); });
+  if (dt_control_.uses_closing_speed())
+    timer_.time("bins+contacts", [&] {
+      report.max_closing_speed_mps =
+          max_closing_speed_mps<ExecSpace>(grains_.velocity_mps, contacts_.bin(grains_), velocity_boxes_);
+    });
   timer_.time("checks", [&] {
     report.health = check_grains<ExecSpace>(grains_, scene_.cell.width_m, scene_.cell.height_m);
     report.max_overlap_m = contacts_.max_overlap_m();
@@ -287,8 +293,9 @@ StepReport Simulation<ExecSpace>::advance() {
   last_dt_s_ = dt;
   check(report);
   max_speed_mps_ = report.health.max_speed_mps;
-  const NextStep next = dt_control_.next_step(dt, {speed_before_mps, report.health.max_speed_mps},
-                                              {report.contacts.converged, report.contacts.max_gap_violation_m});
+  const NextStep next =
+      dt_control_.next_step(dt, {speed_before_mps, report.health.max_speed_mps, report.max_closing_speed_mps},
+                            {report.contacts.converged, report.contacts.max_gap_violation_m});
   next_dt_s_ = next.dt_s;
   report.next_dt_s = next_dt_s_;
   check_step_collapse(report, next.held_at_dt_min_by);

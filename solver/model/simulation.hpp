@@ -12,12 +12,14 @@
 
 #include <Kokkos_Core.hpp>
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "kernels/closing_speed.hpp"
 #include "kernels/grains.hpp"
 #include "kernels/state_checks.hpp"
 #include "solver/model/contact_stage.hpp"
@@ -54,6 +56,8 @@ struct StepReport {
   SolveReport pressure;
   double max_overlap_m = 0.0;
   GrainHealth health;
+  /// After the step (kernels/closing_speed.hpp); NaN unless time.step_limit = "closing_speed" asks for it.
+  double max_closing_speed_mps = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Everything a run needs to continue bit for bit (host copies; a checkpoint stores this). Grains
@@ -139,6 +143,7 @@ class Simulation {
   typename Grains<Mem>::Vector free_velocity_, gas_acceleration_;
   ContactStage<ExecSpace> contacts_;
   CellBins<Mem> sort_bins_;
+  VelocityBoxes<Mem> velocity_boxes_;  ///< of the closing speed's cells (time.step_limit)
   std::unique_ptr<GasStage<ExecSpace>> gas_;
   TimeStepControl dt_control_;
   PhaseTimer timer_;

@@ -181,6 +181,9 @@ std::string_view to_string(SolidFractionConversion value) {
 std::string_view to_string(TimeStepMode value) {
   return name_of(value);
 }
+std::string_view to_string(StepLimit value) {
+  return name_of(value);
+}
 std::string_view to_string(ContactScheme value) {
   return name_of(value);
 }

@@ -30,11 +30,14 @@ class SceneError : public std::runtime_error {
 };
 
 enum class TimeStepMode { fixed, adaptive };
+/// What the adaptive step bounds the displacement of (time.step_limit).
+enum class StepLimit { closing_speed, fastest_grain };
 enum class ContactScheme { gauss_seidel, jacobi, apgd };
 enum class PressureMethod { multigrid, mgcg, gauss_seidel, jacobi };
 
 std::string_view to_string(SolidFractionConversion value);
 std::string_view to_string(TimeStepMode value);
+std::string_view to_string(StepLimit value);
 std::string_view to_string(ContactScheme value);
 std::string_view to_string(PressureMethod value);
 
@@ -83,6 +86,9 @@ struct Scene {
     double dt_min_s = 1e-7;           ///< adaptive lower bound
     double dt_max_s = 1e-4;           ///< adaptive upper bound
     double max_displacement_d = 0.2;  ///< adaptive: largest grain displacement per step
+    /// adaptive: the displacement bounded is half the closing of two grains within reach (or of a grain
+    /// and a wall), or that of the fastest grain
+    StepLimit step_limit = StepLimit::closing_speed;
     /// adaptive: a contact solve stopped at its cap lets the step grow if the overlap it leaves is below this
     double growth_max_violation_d = 1e-3;
     /// adaptive: steps in a row that a limit may hold Δt at dt_min_s before the run fails

@@ -61,6 +61,11 @@ struct EnumNames<TimeStepMode> {
                                                                          {TimeStepMode::adaptive, "adaptive"}};
 };
 template <>
+struct EnumNames<StepLimit> {
+  static constexpr std::pair<StepLimit, std::string_view> values[] = {{StepLimit::closing_speed, "closing_speed"},
+                                                                      {StepLimit::fastest_grain, "fastest_grain"}};
+};
+template <>
 struct EnumNames<ContactScheme> {
   static constexpr std::pair<ContactScheme, std::string_view> values[] = {
       {ContactScheme::gauss_seidel, "gauss_seidel"}, {ContactScheme::jacobi, "jacobi"}, {ContactScheme::apgd, "apgd"}};
@@ -122,6 +127,7 @@ void for_each_field(Visitor&& visit) {
   GRT_SCENE_FIELD(time.dt_min_s, positive);
   GRT_SCENE_FIELD(time.dt_max_s, positive);
   GRT_SCENE_FIELD(time.max_displacement_d, up_to_one);
+  GRT_SCENE_FIELD(time.step_limit);
   GRT_SCENE_FIELD(time.growth_max_violation_d, closed_unit);
   GRT_SCENE_FIELD(time.max_steps_at_dt_min, at_least_one);
 

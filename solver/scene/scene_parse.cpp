@@ -199,6 +199,8 @@ struct Reader<SolidFractionConversion> : EnumReader<SolidFractionConversion> {};
 template <>
 struct Reader<TimeStepMode> : EnumReader<TimeStepMode> {};
 template <>
+struct Reader<StepLimit> : EnumReader<StepLimit> {};
+template <>
 struct Reader<ContactScheme> : EnumReader<ContactScheme> {};
 template <>
 struct Reader<PressureMethod> : EnumReader<PressureMethod> {};
