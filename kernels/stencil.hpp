@@ -243,6 +243,54 @@ void gauss_seidel_sweep(const StencilOperator<Mem>& op, const NodeFieldDouble<Me
   for (int c = 0; c < colours; ++c) gauss_seidel_colour<ExecSpace>(op, b, x, reversed ? colours - 1 - c : c);
 }
 
+namespace stencil_detail {
+
+/// The rows of one Gauss–Seidel colour, each updated by one thread with the row as an inner
+/// loop: nine points, every other row (those of the colour's parity); five points, every row,
+/// the nodes of the colour alternating along it.
+template <class Mem>
+struct ColourRows {
+  StencilOperator<Mem> op;
+  NodeFieldDouble<Mem> b, x;
+
+  int count() const { return op.nine_point() ? (op.ny + 1) / 2 : op.ny; }
+  void update(int colour, int row) const {
+    const bool nine = op.nine_point(), masked = op.has_fixed_nodes();
+    const int j = nine ? 2 * row + (colour >> 1) : row;
+    if (j >= op.ny) return;
+    for (int i = nine ? (colour & 1) : (j + colour) & 1; i < op.nx; i += 2)
+      x(j, i) = relaxed_value(op, nine, masked, b, x, j, i);
+  }
+};
+
+}  // namespace stencil_detail
+
+/// `sweeps` Gauss–Seidel sweeps (gauss_seidel_sweep, in the same colour order). On host spaces
+/// all of them in one parallel region, a barrier after each colour: the same updates, so the
+/// same bits, without a fork and join per colour and sweep (multigrid smooths each coarse
+/// level with 4 sweeps of 4 colours, twice per cycle). On devices a launch per colour.
+template <class ExecSpace, class Mem>
+void gauss_seidel_sweeps(const StencilOperator<Mem>& op, const NodeFieldDouble<Mem>& b, const NodeFieldDouble<Mem>& x,
+                         int sweeps, bool reversed = false) {
+  if constexpr (!std::is_same_v<Mem, Kokkos::HostSpace>) {
+    for (int s = 0; s < sweeps; ++s) gauss_seidel_sweep<ExecSpace>(op, b, x, reversed);
+  } else {
+    using Policy = Kokkos::TeamPolicy<ExecSpace>;
+    const stencil_detail::ColourRows<Mem> rows{op, b, x};
+    const int colours = colour_count(op.nine_point());
+    Kokkos::parallel_for("grt::gauss_seidel_sweeps_region", Policy(1, ExecSpace().concurrency()),
+                         [=](const typename Policy::member_type& team) {
+                           for (int s = 0; s < sweeps; ++s)
+                             for (int c = 0; c < colours; ++c) {
+                               const int colour = reversed ? colours - 1 - c : c;
+                               Kokkos::parallel_for(Kokkos::TeamThreadRange(team, rows.count()),
+                                                    [&](const int row) { rows.update(colour, row); });
+                               team.team_barrier();
+                             }
+                         });
+  }
+}
+
 /// v = 0 at the fixed nodes of op (no-op without fixed nodes).
 template <class ExecSpace, class Mem>
 void zero_fixed_nodes(const StencilOperator<Mem>& op, const NodeFieldDouble<Mem>& v) {

@@ -146,6 +146,26 @@ TYPED_TEST(Stencil, GaussSeidelSweepMatchesLexicographicReference) {
     }
 }
 
+TYPED_TEST(Stencil, GaussSeidelSweepsInOneRegionAreTheSweepsOneByOneBitForBit) {
+  // Multigrid's smoother: on host spaces one parallel region for all its sweeps. Nodes of one
+  // colour are independent, so the same updates in the same colour order give the same bits.
+  using Mem = typename TypeParam::memory_space;
+  for (const bool nine : {false, true})
+    for (const bool reversed : {false, true})
+      for (const auto& [nx, ny] : sizes) {
+        const auto op = grt::test::operator_to_device<Mem>(
+            with_fixed_walls(grt::test::random_operator(nx, ny, 6.0, 53 + nx, nine), true, false));
+        const auto b = grt::test::to_device<double, Mem>(grt::test::random_field(nx, ny, -1, 1, 59));
+        const auto start = grt::test::random_field(nx, ny, -1, 1, 61);
+        auto one_by_one = grt::test::to_device<double, Mem>(start),
+             in_one_region = grt::test::to_device<double, Mem>(start);
+        for (int s = 0; s < 3; ++s) grt::gauss_seidel_sweep<TypeParam>(op, b, one_by_one, reversed);
+        grt::gauss_seidel_sweeps<TypeParam>(op, b, in_one_region, 3, reversed);
+        EXPECT_EQ(grt::test::to_host(in_one_region).values, grt::test::to_host(one_by_one).values)
+            << nx << "x" << ny << (nine ? " nine-point" : "") << (reversed ? " reversed" : "");
+      }
+}
+
 TYPED_TEST(Stencil, GaussSeidelConvergesToTheSolution) {
   // Diagonally dominant SPD: Gauss–Seidel converges; its fixed point solves A x = b.
   for (const bool nine : {false, true}) {

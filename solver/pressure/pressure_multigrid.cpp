@@ -91,7 +91,7 @@ void Multigrid<ExecSpace>::cycle_on(int level) {
   Level& here = levels_[level];
   Level& below = levels_[level + 1];
   const int sweeps = level == 0 ? settings_.pre_sweeps : settings_.coarse_sweeps;
-  for (int s = 0; s < sweeps; ++s) gauss_seidel_sweep<ExecSpace>(here.op, here.b, here.x);
+  gauss_seidel_sweeps<ExecSpace>(here.op, here.b, here.x, sweeps);
   compute_residual<ExecSpace>(here.op, here.b, here.x, here.r);
   restrict_transpose<ExecSpace>(here.to_coarse, here.r, below.b);
   zero_fixed_nodes<ExecSpace>(below.op, below.b);
@@ -99,7 +99,7 @@ void Multigrid<ExecSpace>::cycle_on(int level) {
   for (int c = 0; c < settings_.cycle_index; ++c) cycle_on(level + 1);
   prolongate<ExecSpace>(here.to_coarse, below.x, here.x, true);
   const int post = level == 0 ? settings_.post_sweeps : settings_.coarse_sweeps;
-  for (int s = 0; s < post; ++s) gauss_seidel_sweep<ExecSpace>(here.op, here.b, here.x, symmetric_);
+  gauss_seidel_sweeps<ExecSpace>(here.op, here.b, here.x, post, symmetric_);
 }
 
 #define GRT_INSTANTIATE(Space) template class Multigrid<Space>;
