@@ -72,7 +72,7 @@ struct ApgdWorkspace {
   Kokkos::View<double*, MemorySpace> target_rate_mps;                                ///< g⁺_c / Δt
   Kokkos::View<double*, MemorySpace> residual_rate_mps, previous_residual_rate_mps;  ///< r(γ_k), r(γ_{k−1})
   Kokkos::View<detail::ApgdContactPass*, MemorySpace> contact_blocks;
-  Kokkos::View<SumOf*, MemorySpace> grain_blocks;
+  Kokkos::View<double*, MemorySpace> grain_blocks;
 };
 
 namespace detail {
@@ -137,19 +137,18 @@ double apgd_grain_pass(const Contacts<Mem>& contacts, const typename Grains<Mem>
   const auto vel = it.velocity, vel_prev = it.previous_velocity, vel_next = it.next_velocity;
   const double beta = it.beta;
   return deterministic_fold<ExecSpace>(
-             "grt::project_contacts::apgd_grains", free_velocity.extent(0),
-             KOKKOS_LAMBDA(const std::size_t g, SumOf& acc) {
-               double px, py;
-               gather_impulses(k, lam_next, int(g), px, py);
-               const double inv_m = double(inv_mass(g));
-               vel_next(g, 0) = Real(double(free_velocity(g, 0)) + inv_m * px);
-               vel_next(g, 1) = Real(double(free_velocity(g, 1)) + inv_m * py);
-               const double dx = double(vel_next(g, 0)) - ((1.0 + beta) * vel(g, 0) - beta * vel_prev(g, 0));
-               const double dy = double(vel_next(g, 1)) - ((1.0 + beta) * vel(g, 1) - beta * vel_prev(g, 1));
-               acc.value += (dx * dx + dy * dy) / inv_m;
-             },
-             workspace.grain_blocks)
-      .value;
+      "grt::project_contacts::apgd_grains", free_velocity.extent(0),
+      KOKKOS_LAMBDA(const std::size_t g, double& acc) {
+        double px, py;
+        gather_impulses(k, lam_next, int(g), px, py);
+        const double inv_m = double(inv_mass(g));
+        vel_next(g, 0) = Real(double(free_velocity(g, 0)) + inv_m * px);
+        vel_next(g, 1) = Real(double(free_velocity(g, 1)) + inv_m * py);
+        const double dx = double(vel_next(g, 0)) - ((1.0 + beta) * vel(g, 0) - beta * vel_prev(g, 0));
+        const double dy = double(vel_next(g, 1)) - ((1.0 + beta) * vel(g, 1) - beta * vel_prev(g, 1));
+        acc += (dx * dx + dy * dy) / inv_m;
+      },
+      workspace.grain_blocks);
 }
 
 template <class ExecSpace, class Mem>

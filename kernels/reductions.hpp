@@ -10,15 +10,18 @@
 
 #include <cstddef>
 #include <string>
+#include <type_traits>
 
 namespace grt {
 
 inline constexpr std::size_t reduction_block_size = 1024;
 
 /// Folds fold(i, acc) for i in [0, n) into an Acc, in a fixed order: each block of
-/// reduction_block_size entries from a default Acc, in parallel across blocks, then the blocks
-/// joined in block order on the host. For several sums and maxima in one pass. Acc is trivially
-/// copyable, its default value the identity of `void join(const Acc&)`; `fold` is device-callable.
+/// reduction_block_size entries from a value-initialised Acc, in parallel across blocks, then the
+/// blocks joined in block order on the host. For several sums and maxima in one pass. Acc is an
+/// arithmetic type, joined by +, or trivially copyable, its default value the identity of
+/// `void join(const Acc&)`; `fold` is device-callable. (A View of a struct costs a kernel launch
+/// when it is freed, so a plain sum keeps its block sums as doubles.)
 /// `block_values` is scratch, grown as needed (it may be reused from call to call).
 template <class ExecSpace, class Acc, class Fold>
 Acc deterministic_fold(const std::string& label, std::size_t n, Fold fold,
@@ -32,29 +35,27 @@ Acc deterministic_fold(const std::string& label, std::size_t n, Fold fold,
       label, Kokkos::RangePolicy<ExecSpace>(0, blocks), KOKKOS_LAMBDA(const std::size_t b) {
         const std::size_t begin = b * reduction_block_size;
         const std::size_t end = begin + reduction_block_size < n ? begin + reduction_block_size : n;
-        Acc acc;
+        Acc acc{};
         for (std::size_t i = begin; i < end; ++i) fold(i, acc);
         values(b) = acc;
       });
   auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), block_values);
-  Acc total;
-  for (std::size_t b = 0; b < blocks; ++b) total.join(host(b));
+  Acc total{};
+  for (std::size_t b = 0; b < blocks; ++b) {
+    if constexpr (std::is_arithmetic_v<Acc>)
+      total += host(b);
+    else
+      total.join(host(b));
+  }
   return total;
 }
-
-/// A sum as a deterministic_fold accumulator.
-struct SumOf {
-  double value = 0.0;
-  KOKKOS_INLINE_FUNCTION void join(const SumOf& other) { value += other.value; }
-};
 
 /// Sum of term(i) for i in [0, n), in a fixed order. `term` is a device-callable functor.
 template <class ExecSpace, class Term>
 double deterministic_sum(const char* label, std::size_t n, Term term) {
-  Kokkos::View<SumOf*, typename ExecSpace::memory_space> block_sums;
+  Kokkos::View<double*, typename ExecSpace::memory_space> block_sums;
   return deterministic_fold<ExecSpace>(
-             label, n, KOKKOS_LAMBDA(const std::size_t i, SumOf& acc) { acc.value += term(i); }, block_sums)
-      .value;
+      label, n, KOKKOS_LAMBDA(const std::size_t i, double& acc) { acc += term(i); }, block_sums);
 }
 
 /// Dot product of two rank-1 Views of equal extent.
