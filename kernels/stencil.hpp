@@ -211,38 +211,6 @@ inline int colour_count(bool nine_point) {
   return nine_point ? 4 : 2;
 }
 
-/// Gauss–Seidel update of every node of `colour`, in place.
-template <class ExecSpace, class Mem>
-void gauss_seidel_colour(const StencilOperator<Mem>& op, const NodeFieldDouble<Mem>& b, const NodeFieldDouble<Mem>& x,
-                         int colour) {
-  const int nx = op.nx, ny = op.ny;
-  const bool nine = op.nine_point(), masked = op.has_fixed_nodes();
-  if (nine) {
-    const int di = colour & 1, dj = colour >> 1;
-    for_each_node<ExecSpace>(
-        "grt::gauss_seidel_colour4", (ny + 1) / 2, (nx + 1) / 2, KOKKOS_LAMBDA(const int k, const int h) {
-          const int j = 2 * k + dj, i = 2 * h + di;
-          if (i < nx && j < ny) x(j, i) = stencil_detail::relaxed_value(op, true, masked, b, x, j, i);
-        });
-  } else {
-    for_each_node<ExecSpace>(
-        "grt::gauss_seidel_colour2", ny, (nx + 1) / 2, KOKKOS_LAMBDA(const int j, const int h) {
-          const int i = 2 * h + ((j + colour) & 1);
-          if (i < nx) x(j, i) = stencil_detail::relaxed_value(op, false, masked, b, x, j, i);
-        });
-  }
-}
-
-/// One Gauss–Seidel sweep over all colours: in increasing colour order (red first), or
-/// decreasing when `reversed`. A symmetric multigrid cycle reverses the pre-sweep's order in
-/// its post-sweep.
-template <class ExecSpace, class Mem>
-void gauss_seidel_sweep(const StencilOperator<Mem>& op, const NodeFieldDouble<Mem>& b, const NodeFieldDouble<Mem>& x,
-                        bool reversed = false) {
-  const int colours = colour_count(op.nine_point());
-  for (int c = 0; c < colours; ++c) gauss_seidel_colour<ExecSpace>(op, b, x, reversed ? colours - 1 - c : c);
-}
-
 namespace stencil_detail {
 
 /// The rows of one Gauss–Seidel colour, each updated by one thread with the row as an inner
@@ -264,6 +232,47 @@ struct ColourRows {
 };
 
 }  // namespace stencil_detail
+
+/// Gauss–Seidel update of every node of `colour`, in place: on host spaces a row per task
+/// (ColourRows), on devices a two-dimensional range over the colour's nodes.
+template <class ExecSpace, class Mem>
+void gauss_seidel_colour(const StencilOperator<Mem>& op, const NodeFieldDouble<Mem>& b, const NodeFieldDouble<Mem>& x,
+                         int colour) {
+  if constexpr (std::is_same_v<Mem, Kokkos::HostSpace>) {
+    const stencil_detail::ColourRows<Mem> rows{op, b, x};
+    Kokkos::parallel_for("grt::gauss_seidel_colour", Kokkos::RangePolicy<ExecSpace>(0, rows.count()),
+                         [=](const int row) { rows.update(colour, row); });
+  } else {
+    const int nx = op.nx, ny = op.ny;
+    const bool masked = op.has_fixed_nodes();
+    if (op.nine_point()) {
+      const int di = colour & 1, dj = colour >> 1;
+      Kokkos::parallel_for(
+          "grt::gauss_seidel_colour4", NodePolicy<ExecSpace>({0, 0}, {(ny + 1) / 2, (nx + 1) / 2}),
+          KOKKOS_LAMBDA(const int k, const int h) {
+            const int j = 2 * k + dj, i = 2 * h + di;
+            if (i < nx && j < ny) x(j, i) = stencil_detail::relaxed_value(op, true, masked, b, x, j, i);
+          });
+    } else {
+      Kokkos::parallel_for(
+          "grt::gauss_seidel_colour2", NodePolicy<ExecSpace>({0, 0}, {ny, (nx + 1) / 2}),
+          KOKKOS_LAMBDA(const int j, const int h) {
+            const int i = 2 * h + ((j + colour) & 1);
+            if (i < nx) x(j, i) = stencil_detail::relaxed_value(op, false, masked, b, x, j, i);
+          });
+    }
+  }
+}
+
+/// One Gauss–Seidel sweep over all colours: in increasing colour order (red first), or
+/// decreasing when `reversed`. A symmetric multigrid cycle reverses the pre-sweep's order in
+/// its post-sweep.
+template <class ExecSpace, class Mem>
+void gauss_seidel_sweep(const StencilOperator<Mem>& op, const NodeFieldDouble<Mem>& b, const NodeFieldDouble<Mem>& x,
+                        bool reversed = false) {
+  const int colours = colour_count(op.nine_point());
+  for (int c = 0; c < colours; ++c) gauss_seidel_colour<ExecSpace>(op, b, x, reversed ? colours - 1 - c : c);
+}
 
 /// `sweeps` Gauss–Seidel sweeps (gauss_seidel_sweep, in the same colour order). On host spaces
 /// all of them in one parallel region, a barrier after each colour: the same updates, so the

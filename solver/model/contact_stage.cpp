@@ -40,7 +40,7 @@ ContactStage<ExecSpace>::ContactStage(const ContactStageSettings& settings)
 
 template <class ExecSpace>
 const CellBins<typename ExecSpace::memory_space>& ContactStage<ExecSpace>::bin(const Grains<Mem>& grains) {
-  bin_grains<ExecSpace>(grains.position_m, cells_, bins_);
+  if (!bins_current_) bin_grains<ExecSpace>(grains.position_m, cells_, bins_);
   bins_current_ = true;
   return bins_;
 }
@@ -49,8 +49,8 @@ template <class ExecSpace>
 void ContactStage<ExecSpace>::detect(const Grains<Mem>& grains) {
   std::swap(current_, previous_);
   std::swap(impulse_, previous_impulse_);
-  if (!bins_current_) bin_grains<ExecSpace>(grains.position_m, cells_, bins_);
-  bins_current_ = false;
+  bin(grains);
+  bins_current_ = false;  // the grains move before the next call
   const DetectionSettings detection{settings_.width_m, settings_.height_m, settings_.alert_distance_m};
   detect_contacts<ExecSpace>(grains, bins_, detection, current_, detection_workspace_);
   warm_start_impulses<ExecSpace>(previous_, previous_impulse_, current_, impulse_);

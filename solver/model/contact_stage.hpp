@@ -40,11 +40,11 @@ class ContactStage {
 
   explicit ContactStage(const ContactStageSettings& settings);
 
-  /// Bins the grains at their present positions. The next detect() uses these bins instead of
-  /// binning again, so nothing may move the grains in between (restore() forgets them).
+  /// The grains binned at their present positions: binned now unless bin() did since the last
+  /// detect() or restore(), so nothing may move the grains in between.
   const CellBins<Mem>& bin(const Grains<Mem>& grains);
-  /// Bins the grains (unless bin() just did) and finds their contacts; warm-starts the impulses
-  /// and the colouring from the last call.
+  /// Bins the grains (bin()) and finds their contacts; warm-starts the impulses and the
+  /// colouring from the last call.
   void detect(const Grains<Mem>& grains);
 
   /// Solves the contact impulses for free velocities `free_velocity_mps` over `dt_s`, writing

@@ -171,7 +171,7 @@ SimulationSnapshot snapshot_at_rest(const Scene& scene, const PlacedGrains& plac
   GrainRows rows = grain_rows(placed);
   SimulationSnapshot s;
   s.velocity_mps.assign(rows.position_m.size(), Real(0));
-  s.next_dt_s = TimeStepControl(scene.time, diameter_range(rows.diameter_m).first, 0.0).first_dt_s();
+  s.next_dt_s = TimeStepControl::first_dt_s(scene.time);
   s.position_m = std::move(rows.position_m);
   s.diameter_m = std::move(rows.diameter_m);
   return s;
@@ -304,8 +304,9 @@ StepReport Simulation<ExecSpace>::advance() {
 
 template <class ExecSpace>
 void Simulation<ExecSpace>::sort_grains() {
-  bin_grains<ExecSpace>(grains_.position_m, contacts_.cells(), sort_bins_);
-  const auto source = sort_bins_.sorted_grain;  // slot k takes the grain of slot source(k)
+  // slot k takes the grain of slot source(k); the permutation below makes the contact stage
+  // forget these bins (restore)
+  const auto source = contacts_.bin(grains_).sorted_grain;
   grains_.position_m = gathered<ExecSpace>(grains_.position_m, source);
   grains_.velocity_mps = gathered<ExecSpace>(grains_.velocity_mps, source);
   grains_.diameter_m = gathered<ExecSpace>(grains_.diameter_m, source);

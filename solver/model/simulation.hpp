@@ -142,7 +142,6 @@ class Simulation {
   Kokkos::View<int*, Mem> grain_number_;  ///< of the grain in each slot
   typename Grains<Mem>::Vector free_velocity_, gas_acceleration_;
   ContactStage<ExecSpace> contacts_;
-  CellBins<Mem> sort_bins_;
   VelocityBoxes<Mem> velocity_boxes_;  ///< of the closing speed's cells (time.step_limit)
   std::unique_ptr<GasStage<ExecSpace>> gas_;
   TimeStepControl dt_control_;

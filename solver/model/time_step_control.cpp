@@ -20,8 +20,8 @@ TimeStepControl::TimeStepControl(const Scene::Time& time, double min_diameter_m,
       far_gap_m_(far_gap_m),
       growth_max_violation_m_(time.growth_max_violation_d * min_diameter_m) {}
 
-double TimeStepControl::first_dt_s() const {
-  return time_.dt_mode == TimeStepMode::fixed ? time_.dt_s : std::clamp(time_.dt_s, time_.dt_min_s, time_.dt_max_s);
+double TimeStepControl::first_dt_s(const Scene::Time& time) {
+  return time.dt_mode == TimeStepMode::fixed ? time.dt_s : std::clamp(time.dt_s, time.dt_min_s, time.dt_max_s);
 }
 
 bool TimeStepControl::uses_closing_speed() const {

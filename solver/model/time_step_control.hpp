@@ -55,7 +55,7 @@ class TimeStepControl {
   /// speeds.before_mps to speeds.after_mps.
   NextStep next_step(double dt_s, const Speeds& speeds, const ContactSolveSummary& contacts) const;
   /// The first step of a run from rest.
-  double first_dt_s() const;
+  static double first_dt_s(const Scene::Time& time);
 
  private:
   Scene::Time time_;
