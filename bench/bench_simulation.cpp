@@ -8,12 +8,14 @@
 // from a packing saved by `grt-kokkos run scenes/prl2007-140um.toml --save-packing FILE` and named
 // by the environment variable GRT_BENCH_PAPER_PACKING (settling it takes minutes, so it is not
 // done here; without the variable those benchmarks are skipped and say so). Threads: run once
-// with OMP_NUM_THREADS=1 and once with 2 for the speed-up.
+// with OMP_NUM_THREADS=1 and once with 2 for the speed-up. With GRT_BENCH_LAUNCH_LABELS set, each
+// benchmark also prints its launches per step by kernel label to stderr.
 
 #include <Kokkos_Core.hpp>
 
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <optional>
 
@@ -47,6 +49,12 @@ const std::optional<Packed>& paper_packing() {
   return packed;
 }
 
+void print_launches_by_label(const grt::bench::LaunchCounter& counter, long grains, bool gas, double steps) {
+  std::fprintf(stderr, "%ld grains, gas %s: launches per step by kernel label\n", grains, gas ? "on" : "off");
+  for (const auto& [label, launches] : counter.launches_by_label())
+    std::fprintf(stderr, "%8.2f  %s\n", double(launches) / steps, label.c_str());
+}
+
 void run_steps(benchmark::State& state, const Packed& packed, bool gas) {
   grt::Scene scene = packed.scene;
   scene.gas.enabled = gas;
@@ -62,8 +70,10 @@ void run_steps(benchmark::State& state, const Packed& packed, bool gas) {
     state.SetIterationTime(sim.timer().total_seconds() - before);
   }
   const grt::bench::LaunchCounts counts = counter->counts();
-  counter.reset();
   const double steps = double(state.iterations());
+  if (std::getenv("GRT_BENCH_LAUNCH_LABELS") != nullptr)
+    print_launches_by_label(*counter, long(sim.grain_count()), gas, steps);
+  counter.reset();
   const double total_s = sim.timer().total_seconds() - start_s;
   state.counters["grains"] = double(sim.grain_count());
   state.counters["grain_steps_per_s"] = double(sim.grain_count()) * steps / total_s;

@@ -5,6 +5,9 @@
 // host–device synchronisation, so these counts per step say what a step costs beyond its work.
 
 #include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace grt::bench {
 
@@ -26,6 +29,9 @@ class LaunchCounter {
 
   /// Counted since construction.
   LaunchCounts counts() const;
+  /// Kernel launches since construction per kernel label, most launched first: where the
+  /// count comes from.
+  std::vector<std::pair<std::string, std::uint64_t>> launches_by_label() const;
 };
 
 }  // namespace grt::bench
