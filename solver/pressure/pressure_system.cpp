@@ -131,14 +131,21 @@ void assemble_pressure_system(const NodeGrid& grid, const GasStepFields<typename
 
 namespace pressure_detail {
 
-/// Number of nodes where a field fails `ok` (an integer sum: deterministic).
+/// Number of nodes (j, i) of `field`'s shape where ok(j, i) fails (an integer sum: deterministic).
 template <class ExecSpace, class Field, class Ok>
-long count_bad(const Field& field, Ok ok) {
+long count_bad_nodes(const Field& field, Ok ok) {
   long bad = 0;
   Kokkos::parallel_reduce(
       "grt::check_gas_step", node_policy<ExecSpace>(int(field.extent(0)), int(field.extent(1))),
-      KOKKOS_LAMBDA(const int j, const int i, long& sum) { sum += ok(double(field(j, i))) ? 0 : 1; }, bad);
+      KOKKOS_LAMBDA(const int j, const int i, long& sum) { sum += ok(j, i) ? 0 : 1; }, bad);
   return bad;
+}
+
+/// Number of nodes where a field's value fails `ok`.
+template <class ExecSpace, class Field, class Ok>
+long count_bad(const Field& field, Ok ok) {
+  return count_bad_nodes<ExecSpace>(
+      field, KOKKOS_LAMBDA(const int j, const int i) { return ok(double(field(j, i))); });
 }
 
 struct IsSolidFraction {
@@ -160,9 +167,17 @@ std::string check_gas_step(const GasStepFields<typename ExecSpace::memory_space>
   for (const auto* f : {&fields.solid_fraction_before, &fields.solid_fraction_after, &fields.grain_velocity_x_m_s,
                         &fields.grain_velocity_y_m_s})
     if (f->extent(0) != p.extent(0) || f->extent(1) != p.extent(1)) return "gas step fields differ in size";
-  std::ostringstream s;
   const pressure_detail::IsSolidFraction solid_fraction;
   const pressure_detail::IsFinite finite;
+  // One pass for the usual case that all is well; the per-field counts only to word a problem.
+  const auto sf_before = fields.solid_fraction_before, sf_after = fields.solid_fraction_after;
+  const auto vx = fields.grain_velocity_x_m_s, vy = fields.grain_velocity_y_m_s;
+  const auto all_fine = KOKKOS_LAMBDA(const int j, const int i) {
+    return solid_fraction(double(sf_before(j, i))) && solid_fraction(double(sf_after(j, i))) &&
+           finite(double(vx(j, i))) && finite(double(vy(j, i))) && finite(double(p(j, i)));
+  };
+  if (pressure_detail::count_bad_nodes<ExecSpace>(p, all_fine) == 0) return {};
+  std::ostringstream s;
   if (const long n = count_bad<ExecSpace>(fields.solid_fraction_before, solid_fraction))
     s << n << " nodes with solid fraction before the step outside [0, 1)";
   else if (const long m = count_bad<ExecSpace>(fields.solid_fraction_after, solid_fraction))
