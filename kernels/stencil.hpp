@@ -89,8 +89,8 @@ struct StencilOperator {
   NodeFieldDouble<MemorySpace> falling;  ///< (ny+1, nx+1) for nine points, else extent 0
   NodeMask<MemorySpace> fixed;           ///< (ny, nx) 1 = Dirichlet node; extent 0 when there are none
 
-  bool has_fixed_nodes() const { return fixed.extent(0) > 0; }
-  bool nine_point() const { return rising.extent(0) > 0; }
+  KOKKOS_INLINE_FUNCTION bool has_fixed_nodes() const { return fixed.extent(0) > 0; }
+  KOKKOS_INLINE_FUNCTION bool nine_point() const { return rising.extent(0) > 0; }
 
   /// Zero-initialised storage for an nx×ny operator.
   static StencilOperator allocate(int nx, int ny, bool nine_point, bool with_fixed_nodes, const std::string& label) {
@@ -207,7 +207,7 @@ void jacobi_sweep(const StencilOperator<Mem>& op, const NodeFieldDouble<Mem>& b,
 /// Gauss–Seidel colours. Five points: red–black, colour (i + j) mod 2 (red = 0). Nine points:
 /// four colours, (i mod 2) + 2 (j mod 2). Nodes of one colour are never coupled, so each colour
 /// is updated in parallel and the result does not depend on the order or the threads.
-inline int colour_count(bool nine_point) {
+KOKKOS_INLINE_FUNCTION int colour_count(bool nine_point) {
   return nine_point ? 4 : 2;
 }
 
@@ -217,24 +217,47 @@ namespace stencil_detail {
 /// loop: nine points, every other row (those of the colour's parity); five points, every row,
 /// the nodes of the colour alternating along it.
 template <class Mem>
+KOKKOS_INLINE_FUNCTION int colour_row_count(const StencilOperator<Mem>& op) {
+  return op.nine_point() ? (op.ny + 1) / 2 : op.ny;
+}
+template <class Mem>
+KOKKOS_INLINE_FUNCTION void update_colour_row(const StencilOperator<Mem>& op, const NodeFieldDouble<Mem>& b,
+                                              const NodeFieldDouble<Mem>& x, int colour, int row) {
+  const bool nine = op.nine_point(), masked = op.has_fixed_nodes();
+  const int j = nine ? 2 * row + (colour >> 1) : row;
+  if (j >= op.ny) return;
+  for (int i = nine ? (colour & 1) : (j + colour) & 1; i < op.nx; i += 2)
+    x(j, i) = relaxed_value(op, nine, masked, b, x, j, i);
+}
+template <class Mem>
 struct ColourRows {
   StencilOperator<Mem> op;
   NodeFieldDouble<Mem> b, x;
 
-  int count() const { return op.nine_point() ? (op.ny + 1) / 2 : op.ny; }
-  void update(int colour, int row) const {
-    const bool nine = op.nine_point(), masked = op.has_fixed_nodes();
-    const int j = nine ? 2 * row + (colour >> 1) : row;
-    if (j >= op.ny) return;
-    for (int i = nine ? (colour & 1) : (j + colour) & 1; i < op.nx; i += 2)
-      x(j, i) = relaxed_value(op, nine, masked, b, x, j, i);
-  }
+  int count() const { return colour_row_count(op); }
+  void update(int colour, int row) const { update_colour_row(op, b, x, colour, row); }
 };
+
+/// The nodes of one Gauss–Seidel colour one by one, for device threads: node k of the colour
+/// and its update (nothing for the k that fall beyond the grid).
+template <class Mem>
+KOKKOS_INLINE_FUNCTION int colour_node_count(const StencilOperator<Mem>& op) {
+  return op.nine_point() ? ((op.ny + 1) / 2) * ((op.nx + 1) / 2) : op.ny * ((op.nx + 1) / 2);
+}
+template <class Mem>
+KOKKOS_INLINE_FUNCTION void update_colour_node(const StencilOperator<Mem>& op, const NodeFieldDouble<Mem>& b,
+                                               const NodeFieldDouble<Mem>& x, int colour, int k) {
+  const int half_nx = (op.nx + 1) / 2, h = k % half_nx;
+  const bool nine = op.nine_point(), masked = op.has_fixed_nodes();
+  const int j = nine ? 2 * (k / half_nx) + (colour >> 1) : k / half_nx;
+  const int i = nine ? 2 * h + (colour & 1) : 2 * h + ((j + colour) & 1);
+  if (i < op.nx && j < op.ny) x(j, i) = relaxed_value(op, nine, masked, b, x, j, i);
+}
 
 }  // namespace stencil_detail
 
 /// Gauss–Seidel update of every node of `colour`, in place: on host spaces a row per task
-/// (ColourRows), on devices a two-dimensional range over the colour's nodes.
+/// (ColourRows), on devices a thread per node of the colour (coalesced along i).
 template <class ExecSpace, class Mem>
 void gauss_seidel_colour(const StencilOperator<Mem>& op, const NodeFieldDouble<Mem>& b, const NodeFieldDouble<Mem>& x,
                          int colour) {
@@ -243,24 +266,9 @@ void gauss_seidel_colour(const StencilOperator<Mem>& op, const NodeFieldDouble<M
     Kokkos::parallel_for("grt::gauss_seidel_colour", Kokkos::RangePolicy<ExecSpace>(0, rows.count()),
                          [=](const int row) { rows.update(colour, row); });
   } else {
-    const int nx = op.nx, ny = op.ny;
-    const bool masked = op.has_fixed_nodes();
-    if (op.nine_point()) {
-      const int di = colour & 1, dj = colour >> 1;
-      Kokkos::parallel_for(
-          "grt::gauss_seidel_colour4", NodePolicy<ExecSpace>({0, 0}, {(ny + 1) / 2, (nx + 1) / 2}),
-          KOKKOS_LAMBDA(const int k, const int h) {
-            const int j = 2 * k + dj, i = 2 * h + di;
-            if (i < nx && j < ny) x(j, i) = stencil_detail::relaxed_value(op, true, masked, b, x, j, i);
-          });
-    } else {
-      Kokkos::parallel_for(
-          "grt::gauss_seidel_colour2", NodePolicy<ExecSpace>({0, 0}, {ny, (nx + 1) / 2}),
-          KOKKOS_LAMBDA(const int j, const int h) {
-            const int i = 2 * h + ((j + colour) & 1);
-            if (i < nx) x(j, i) = stencil_detail::relaxed_value(op, false, masked, b, x, j, i);
-          });
-    }
+    Kokkos::parallel_for(
+        "grt::gauss_seidel_colour", Kokkos::RangePolicy<ExecSpace>(0, stencil_detail::colour_node_count(op)),
+        KOKKOS_LAMBDA(const int k) { stencil_detail::update_colour_node(op, b, x, colour, k); });
   }
 }
 

@@ -205,74 +205,98 @@ KOKKOS_INLINE_FUNCTION double positive(double v) {
 
 }  // namespace stencil_detail
 
-/// Fills the operator-dependent weights of `transfer` from the couplings of `fine` (see
-/// OperatorTransfer). Fixed nodes need nothing special: their coarse values are zero, and the
-/// conductances to them make the interpolant decay towards the open wall as the flux does.
-template <class ExecSpace, class Mem>
-void compute_operator_transfer(const StencilOperator<Mem>& fine, const OperatorTransfer<Mem>& transfer) {
-  using stencil_detail::positive;
-  const auto ax = transfer.ax, ay = transfer.ay;
-  const auto op = fine;
-  const bool nine = fine.nine_point();
-  const auto wx = transfer.upper_x_weight, wy = transfer.upper_y_weight;
+namespace stencil_detail {
+
+/// The line weights of compute_operator_transfer at fine node (j, i): flux-continuous along the
+/// node's coarse interval in x and in y.
+template <class Mem>
+struct TransferLineWeights {
+  StencilOperator<Mem> op;
+  OperatorTransfer<Mem> transfer;
+
+  /// A coupling's positive part on a diagonal array, or 0 for five points.
+  KOKKOS_INLINE_FUNCTION double diagonal(const NodeFieldDouble<Mem>& d, int j, int i) const {
+    return op.nine_point() ? positive(d(j, i)) : 0.0;
+  }
   // The couplings of node (j, i) towards its lower and upper neighbours along x (or y),
   // diagonals collapsed onto the line (positive parts; padded arrays, so no wall checks).
-  auto diagonal = KOKKOS_LAMBDA(const NodeFieldDouble<Mem>& d, int j, int i) {
-    return nine ? positive(d(j, i)) : 0.0;
-  };
-  auto towards_lower_x = KOKKOS_LAMBDA(int j, int i) {
+  KOKKOS_INLINE_FUNCTION double towards_lower_x(int j, int i) const {
     return positive(op.face_x(j, i)) + diagonal(op.rising, j, i) + diagonal(op.falling, j + 1, i);
-  };
-  auto towards_upper_x = KOKKOS_LAMBDA(int j, int i) {
+  }
+  KOKKOS_INLINE_FUNCTION double towards_upper_x(int j, int i) const {
     return positive(op.face_x(j, i + 1)) + diagonal(op.rising, j + 1, i + 1) + diagonal(op.falling, j, i + 1);
-  };
-  auto towards_lower_y = KOKKOS_LAMBDA(int j, int i) {
+  }
+  KOKKOS_INLINE_FUNCTION double towards_lower_y(int j, int i) const {
     return positive(op.face_y(j, i)) + diagonal(op.rising, j, i) + diagonal(op.falling, j, i + 1);
-  };
-  auto towards_upper_y = KOKKOS_LAMBDA(int j, int i) {
+  }
+  KOKKOS_INLINE_FUNCTION double towards_upper_y(int j, int i) const {
     return positive(op.face_y(j + 1, i)) + diagonal(op.rising, j + 1, i + 1) + diagonal(op.falling, j + 1, i);
-  };
-  for_each_node<ExecSpace>(
-      "grt::compute_operator_transfer::lines", ay.fine_n, ax.fine_n, KOKKOS_LAMBDA(const int j, const int i) {
-        // Line conductances between fine nodes a..b as the interior nodes of the line see them.
-        double t[3];
-        const int a = ax.fine_of(ax.lower_of(i)), b = ax.fine_of(ax.upper_of(i));
-        for (int m = a + 1; m <= b; ++m)
-          t[m - a - 1] = m == a + 1 ? towards_lower_x(j, m)
-                                    : (m == b ? towards_upper_x(j, m - 1)
-                                              : 0.5 * (towards_upper_x(j, m - 1) + towards_lower_x(j, m)));
-        wx(j, i) = stencil_detail::flux_upper_weight(t, b - a, i - a, ax.linear_upper_weight(i));
-        const int c = ay.fine_of(ay.lower_of(j)), d = ay.fine_of(ay.upper_of(j));
-        for (int m = c + 1; m <= d; ++m)
-          t[m - c - 1] = m == c + 1 ? towards_lower_y(m, i)
-                                    : (m == d ? towards_upper_y(m - 1, i)
-                                              : 0.5 * (towards_upper_y(m - 1, i) + towards_lower_y(m, i)));
-        wy(j, i) = stencil_detail::flux_upper_weight(t, d - c, j - c, ay.linear_upper_weight(j));
-      });
-  const auto w = transfer.parent_weights;
-  for_each_node<ExecSpace>(
-      "grt::compute_operator_transfer::nodes", ay.fine_n, ax.fine_n, KOKKOS_LAMBDA(const int j, const int i) {
-        const int il = ax.lower_of(i), ih = ax.upper_of(i), jl = ay.lower_of(j), jh = ay.upper_of(j);
-        const int cl = ax.fine_of(il), ch = ax.fine_of(ih), rl = ay.fine_of(jl), rh = ay.fine_of(jh);
-        double v[4];
-        stencil_detail::line_weights(wx(j, i), wy(j, i), wy(j, cl), wy(j, ch), wx(rl, i), wx(rh, i), v);
-        // The middle of a two-by-two-interval cell: zero residual given its eight neighbours
-        // (four interpolated along the cell's edges, four coarse corners).
-        const bool centre = cl == i - 1 && ch == i + 1 && rl == j - 1 && rh == j + 1;
-        const auto c = stencil_detail::neighbourhood(op, nine, j, i);
-        const double west = positive(c.west), east = positive(c.east), south = positive(c.south),
-                     north = positive(c.north), sw = positive(c.south_west), se = positive(c.south_east),
-                     nw = positive(c.north_west), ne = positive(c.north_east);
-        const double sum = west + east + south + north + sw + se + nw + ne;
-        if (centre && sum > 0.0) {
-          const double yw = wy(j, i - 1), ye = wy(j, i + 1), xs = wx(j - 1, i), xn = wx(j + 1, i);
-          v[0] = (sw + west * (1.0 - yw) + south * (1.0 - xs)) / sum;
-          v[1] = (se + east * (1.0 - ye) + south * xs) / sum;
-          v[2] = (nw + west * yw + north * (1.0 - xn)) / sum;
-          v[3] = (ne + east * ye + north * xn) / sum;
-        }
-        for (int k = 0; k < 4; ++k) w(j, i, k) = v[k];
-      });
+  }
+
+  KOKKOS_INLINE_FUNCTION void operator()(const int j, const int i) const {
+    const auto &ax = transfer.ax, &ay = transfer.ay;
+    // Line conductances between fine nodes a..b as the interior nodes of the line see them.
+    double t[3];
+    const int a = ax.fine_of(ax.lower_of(i)), b = ax.fine_of(ax.upper_of(i));
+    for (int m = a + 1; m <= b; ++m)
+      t[m - a - 1] =
+          m == a + 1 ? towards_lower_x(j, m)
+                     : (m == b ? towards_upper_x(j, m - 1) : 0.5 * (towards_upper_x(j, m - 1) + towards_lower_x(j, m)));
+    transfer.upper_x_weight(j, i) = flux_upper_weight(t, b - a, i - a, ax.linear_upper_weight(i));
+    const int c = ay.fine_of(ay.lower_of(j)), d = ay.fine_of(ay.upper_of(j));
+    for (int m = c + 1; m <= d; ++m)
+      t[m - c - 1] =
+          m == c + 1 ? towards_lower_y(m, i)
+                     : (m == d ? towards_upper_y(m - 1, i) : 0.5 * (towards_upper_y(m - 1, i) + towards_lower_y(m, i)));
+    transfer.upper_y_weight(j, i) = flux_upper_weight(t, d - c, j - c, ay.linear_upper_weight(j));
+  }
+};
+
+/// The parent weights of compute_operator_transfer at fine node (j, i), from the line weights.
+template <class Mem>
+struct TransferParentWeights {
+  StencilOperator<Mem> op;
+  OperatorTransfer<Mem> transfer;
+
+  KOKKOS_INLINE_FUNCTION void operator()(const int j, const int i) const {
+    const auto &ax = transfer.ax, &ay = transfer.ay;
+    const auto &wx = transfer.upper_x_weight, &wy = transfer.upper_y_weight;
+    const int il = ax.lower_of(i), ih = ax.upper_of(i), jl = ay.lower_of(j), jh = ay.upper_of(j);
+    const int cl = ax.fine_of(il), ch = ax.fine_of(ih), rl = ay.fine_of(jl), rh = ay.fine_of(jh);
+    double v[4];
+    line_weights(wx(j, i), wy(j, i), wy(j, cl), wy(j, ch), wx(rl, i), wx(rh, i), v);
+    // The middle of a two-by-two-interval cell: zero residual given its eight neighbours
+    // (four interpolated along the cell's edges, four coarse corners).
+    const bool centre = cl == i - 1 && ch == i + 1 && rl == j - 1 && rh == j + 1;
+    const auto c = neighbourhood(op, op.nine_point(), j, i);
+    const double west = positive(c.west), east = positive(c.east), south = positive(c.south), north = positive(c.north),
+                 sw = positive(c.south_west), se = positive(c.south_east), nw = positive(c.north_west),
+                 ne = positive(c.north_east);
+    const double sum = west + east + south + north + sw + se + nw + ne;
+    if (centre && sum > 0.0) {
+      const double yw = wy(j, i - 1), ye = wy(j, i + 1), xs = wx(j - 1, i), xn = wx(j + 1, i);
+      v[0] = (sw + west * (1.0 - yw) + south * (1.0 - xs)) / sum;
+      v[1] = (se + east * (1.0 - ye) + south * xs) / sum;
+      v[2] = (nw + west * yw + north * (1.0 - xn)) / sum;
+      v[3] = (ne + east * ye + north * xn) / sum;
+    }
+    for (int k = 0; k < 4; ++k) transfer.parent_weights(j, i, k) = v[k];
+  }
+};
+
+}  // namespace stencil_detail
+
+/// Fills the operator-dependent weights of `transfer` from the couplings of `fine` (see
+/// OperatorTransfer): the line weights, then the parent weights from them. Fixed nodes need
+/// nothing special: their coarse values are zero, and the conductances to them make the
+/// interpolant decay towards the open wall as the flux does.
+template <class ExecSpace, class Mem>
+void compute_operator_transfer(const StencilOperator<Mem>& fine, const OperatorTransfer<Mem>& transfer) {
+  const int ny = transfer.ay.fine_n, nx = transfer.ax.fine_n;
+  for_each_node<ExecSpace>("grt::compute_operator_transfer::lines", ny, nx,
+                           stencil_detail::TransferLineWeights<Mem>{fine, transfer});
+  for_each_node<ExecSpace>("grt::compute_operator_transfer::nodes", ny, nx,
+                           stencil_detail::TransferParentWeights<Mem>{fine, transfer});
 }
 
 /// Restriction coarse = Pᵀ fine with the transpose of `transfer`'s prolongation.
@@ -335,6 +359,88 @@ inline constexpr int cell_nodes = 4;
 
 }  // namespace stencil_detail
 
+namespace stencil_detail {
+
+/// The per-cell sums of coarsen_operator: (ny_c + 1, nx_c + 1, cell_pairs), entries outside
+/// 1..n−1 zero (walls), so allocated zeroed once and reused.
+template <class Mem>
+using CoarseCellSums = Kokkos::View<double** [cell_pairs], Kokkos::LayoutRight, Mem>;
+
+/// coarsen_operator's coarse storage and fixed mask at coarse node (J, I).
+template <class Transfer, class Mem>
+struct CoarseStorage {
+  StencilOperator<Mem> fine, coarse;
+  Transfer transfer;
+  KOKKOS_INLINE_FUNCTION void operator()(const int J, const int I) const {
+    if (fine.has_fixed_nodes()) coarse.fixed(J, I) = fine.fixed(transfer.ay.fine_of(J), transfer.ax.fine_of(I));
+    coarse.storage(J, I) = transpose_gather(transfer, J, I, [&](int j, int i) { return fine.storage(j, i); });
+  }
+};
+
+/// coarsen_operator's sums over coarse cell (J, I), J, I ≥ 1, for its six corner pairs.
+template <class Transfer, class Mem>
+struct CoarseCell {
+  StencilOperator<Mem> fine;
+  Transfer transfer;
+  CoarseCellSums<Mem> cells;
+  KOKKOS_INLINE_FUNCTION void operator()(const int J, const int I) const {
+    const auto &ax = transfer.ax, &ay = transfer.ay;
+    const int nxc = ax.coarse_n, nyc = ay.coarse_n;
+    const int r0 = ay.fine_of(J - 1), r1 = ay.fine_of(J), c0 = ax.fine_of(I - 1), c1 = ax.fine_of(I);
+    double phi[cell_nodes][cell_nodes][4];
+    for (int y = 0; y <= r1 - r0; ++y)
+      for (int x = 0; x <= c1 - c0; ++x) {
+        const auto p = parents(transfer, r0 + y, c0 + x);
+        phi[y][x][0] = weight_of(p, J - 1, I - 1);
+        phi[y][x][1] = weight_of(p, J - 1, I);
+        phi[y][x][2] = weight_of(p, J, I - 1);
+        phi[y][x][3] = weight_of(p, J, I);
+      }
+    // Half of what lies on an inner coarse grid line belongs to the neighbouring cell.
+    auto row_share = [&](int y) { return (y == 0 && J > 1) || (y == r1 - r0 && J < nyc - 1) ? 0.5 : 1.0; };
+    auto column_share = [&](int x) { return (x == 0 && I > 1) || (x == c1 - c0 && I < nxc - 1) ? 0.5 : 1.0; };
+    double a[cell_pairs] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    auto coupling = [&](double t, int ya, int xa, int yb, int xb, double share) {
+      if (t == 0.0) return;
+      double d[4];
+      for (int k = 0; k < 4; ++k) d[k] = phi[ya][xa][k] - phi[yb][xb][k];
+      cell_pair_products(d, d, share * t, a);
+    };
+    const bool nine = fine.nine_point();
+    for (int y = 0; y <= r1 - r0; ++y)
+      for (int x = 0; x <= c1 - c0; ++x) {
+        const int j = r0 + y, i = c0 + x;
+        cell_pair_products(phi[y][x], phi[y][x], row_share(y) * column_share(x) * fine.storage(j, i), a);
+        if (x > 0) coupling(fine.face_x(j, i), y, x - 1, y, x, row_share(y));
+        if (y > 0) coupling(fine.face_y(j, i), y - 1, x, y, x, column_share(x));
+        if (nine && x > 0 && y > 0) {
+          coupling(fine.rising(j, i), y - 1, x - 1, y, x, 1.0);
+          coupling(fine.falling(j, i), y - 1, x, y, x - 1, 1.0);
+        }
+      }
+    for (int k = 0; k < cell_pairs; ++k) cells(J, I, k) = -a[k];
+  }
+};
+
+/// coarsen_operator's couplings at corner (J, I), J ≤ ny_c, I ≤ nx_c, from the cell sums.
+template <class Mem>
+struct CoarseCouplings {
+  StencilOperator<Mem> coarse;
+  CoarseCellSums<Mem> cells;
+  KOKKOS_INLINE_FUNCTION void operator()(const int J, const int I) const {
+    const int nxc = coarse.nx, nyc = coarse.ny;
+    const bool inner_i = I > 0 && I<nxc, inner_j = J> 0 && J < nyc;
+    // The edge J, I−1..I is the top of cell (J, I) and the bottom of cell (J + 1, I).
+    if (J < nyc) coarse.face_x(J, I) = inner_i ? cells(J, I, 1) + cells(J + 1, I, 0) : 0.0;
+    // The edge J−1..J, I is the right of cell (J, I) and the left of cell (J, I + 1).
+    if (I < nxc) coarse.face_y(J, I) = inner_j ? cells(J, I, 3) + cells(J, I + 1, 2) : 0.0;
+    coarse.rising(J, I) = inner_i && inner_j ? cells(J, I, 4) : 0.0;
+    coarse.falling(J, I) = inner_i && inner_j ? cells(J, I, 5) : 0.0;
+  }
+};
+
+}  // namespace stencil_detail
+
 /// The Galerkin coarse operator A_c = Pᵀ A P of `transfer`, nine points, `coarse` allocated
 /// with nine points for the transfer's coarse sizes and a mask iff `fine` has one.
 ///
@@ -348,69 +454,25 @@ inline constexpr int cell_nodes = 4;
 /// preserves constants). A coarse node is fixed when the fine node under it is. The product
 /// uses every fine coupling, those to fixed nodes included: on the vectors that vanish at fixed
 /// nodes it is then the Galerkin product of the operator with the boundary value eliminated.
+/// `cells`: scratch of stencil_detail::CoarseCellSums, zeroed when allocated, reusable.
+template <class ExecSpace, class Transfer, class Mem>
+void coarsen_operator(const StencilOperator<Mem>& fine, const Transfer& transfer, const StencilOperator<Mem>& coarse,
+                      const stencil_detail::CoarseCellSums<Mem>& cells) {
+  const int nxc = transfer.ax.coarse_n, nyc = transfer.ay.coarse_n;
+  for_each_node<ExecSpace>("grt::coarsen_operator::storage", nyc, nxc,
+                           stencil_detail::CoarseStorage<Transfer, Mem>{fine, coarse, transfer});
+  for_each_node<ExecSpace>("grt::coarsen_operator::cells", 1, nyc, 1, nxc,
+                           stencil_detail::CoarseCell<Transfer, Mem>{fine, transfer, cells});
+  for_each_node<ExecSpace>("grt::coarsen_operator::couplings", nyc + 1, nxc + 1,
+                           stencil_detail::CoarseCouplings<Mem>{coarse, cells});
+}
+
+/// The same with scratch of its own.
 template <class ExecSpace, class Transfer, class Mem>
 void coarsen_operator(const StencilOperator<Mem>& fine, const Transfer& transfer, const StencilOperator<Mem>& coarse) {
-  using stencil_detail::cell_nodes;
-  using stencil_detail::cell_pairs;
-  const auto ax = transfer.ax, ay = transfer.ay;
-  const bool with_fixed = fine.has_fixed_nodes(), nine = fine.nine_point();
-  const auto fixed_f = fine.fixed, fixed_c = coarse.fixed;
-  const auto storage_f = fine.storage;
-  const int nxc = ax.coarse_n, nyc = ay.coarse_n;
-  for_each_node<ExecSpace>(
-      "grt::coarsen_operator::storage", nyc, nxc, KOKKOS_LAMBDA(const int J, const int I) {
-        if (with_fixed) fixed_c(J, I) = fixed_f(ay.fine_of(J), ax.fine_of(I));
-        coarse.storage(J, I) =
-            stencil_detail::transpose_gather(transfer, J, I, [&](int j, int i) { return storage_f(j, i); });
-      });
-  // Cell (J, I) has corners J−1..J, I−1..I; entries outside 1..n−1 stay zero (walls).
-  Kokkos::View<double** [cell_pairs], Kokkos::LayoutRight, Mem> cells("grt::coarsen_operator::cells", nyc + 1, nxc + 1);
-  for_each_node<ExecSpace>(
-      "grt::coarsen_operator::cells", 1, nyc, 1, nxc, KOKKOS_LAMBDA(const int J, const int I) {
-        const int r0 = ay.fine_of(J - 1), r1 = ay.fine_of(J), c0 = ax.fine_of(I - 1), c1 = ax.fine_of(I);
-        double phi[cell_nodes][cell_nodes][4];
-        for (int y = 0; y <= r1 - r0; ++y)
-          for (int x = 0; x <= c1 - c0; ++x) {
-            const auto p = stencil_detail::parents(transfer, r0 + y, c0 + x);
-            phi[y][x][0] = stencil_detail::weight_of(p, J - 1, I - 1);
-            phi[y][x][1] = stencil_detail::weight_of(p, J - 1, I);
-            phi[y][x][2] = stencil_detail::weight_of(p, J, I - 1);
-            phi[y][x][3] = stencil_detail::weight_of(p, J, I);
-          }
-        // Half of what lies on an inner coarse grid line belongs to the neighbouring cell.
-        auto row_share = [&](int y) { return (y == 0 && J > 1) || (y == r1 - r0 && J < nyc - 1) ? 0.5 : 1.0; };
-        auto column_share = [&](int x) { return (x == 0 && I > 1) || (x == c1 - c0 && I < nxc - 1) ? 0.5 : 1.0; };
-        double a[cell_pairs] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-        auto coupling = [&](double t, int ya, int xa, int yb, int xb, double share) {
-          if (t == 0.0) return;
-          double d[4];
-          for (int k = 0; k < 4; ++k) d[k] = phi[ya][xa][k] - phi[yb][xb][k];
-          stencil_detail::cell_pair_products(d, d, share * t, a);
-        };
-        for (int y = 0; y <= r1 - r0; ++y)
-          for (int x = 0; x <= c1 - c0; ++x) {
-            const int j = r0 + y, i = c0 + x;
-            stencil_detail::cell_pair_products(phi[y][x], phi[y][x], row_share(y) * column_share(x) * storage_f(j, i),
-                                               a);
-            if (x > 0) coupling(fine.face_x(j, i), y, x - 1, y, x, row_share(y));
-            if (y > 0) coupling(fine.face_y(j, i), y - 1, x, y, x, column_share(x));
-            if (nine && x > 0 && y > 0) {
-              coupling(fine.rising(j, i), y - 1, x - 1, y, x, 1.0);
-              coupling(fine.falling(j, i), y - 1, x, y, x - 1, 1.0);
-            }
-          }
-        for (int k = 0; k < cell_pairs; ++k) cells(J, I, k) = -a[k];
-      });
-  for_each_node<ExecSpace>(
-      "grt::coarsen_operator::couplings", nyc + 1, nxc + 1, KOKKOS_LAMBDA(const int J, const int I) {
-        const bool inner_i = I > 0 && I<nxc, inner_j = J> 0 && J < nyc;
-        // The edge J, I−1..I is the top of cell (J, I) and the bottom of cell (J + 1, I).
-        if (J < nyc) coarse.face_x(J, I) = inner_i ? cells(J, I, 1) + cells(J + 1, I, 0) : 0.0;
-        // The edge J−1..J, I is the right of cell (J, I) and the left of cell (J, I + 1).
-        if (I < nxc) coarse.face_y(J, I) = inner_j ? cells(J, I, 3) + cells(J, I + 1, 2) : 0.0;
-        coarse.rising(J, I) = inner_i && inner_j ? cells(J, I, 4) : 0.0;
-        coarse.falling(J, I) = inner_i && inner_j ? cells(J, I, 5) : 0.0;
-      });
+  coarsen_operator<ExecSpace>(fine, transfer, coarse,
+                              stencil_detail::CoarseCellSums<Mem>("grt::coarsen_operator::cells",
+                                                                  transfer.ay.coarse_n + 1, transfer.ax.coarse_n + 1));
 }
 
 }  // namespace grt

@@ -350,3 +350,59 @@ std::vector<double> every_solver_on(const grt::NodeGrid& g) {
 TEST(PressureSolverDeterminism, SerialAndDefaultSpaceAgreeBitwise) {
   EXPECT_EQ(every_solver_on<grt::test::SerialSpace>(paper_grid), every_solver_on<grt::test::DefaultSpace>(paper_grid));
 }
+
+namespace {
+
+/// Solves `system` with MG-CG launched step by step and in one team (rows and the devices'
+/// node layout), expecting the same bits and the same report.
+template <class Space>
+void expect_one_team_is_launched(const grt::PressureSystem<typename Space::memory_space>& system,
+                                 grt::SolverSettings settings, const HostField& initial, const char* what) {
+  settings.execution = grt::SolveExecution::launches;
+  const auto launched = solve_on<Space>(system, settings, initial);
+  settings.execution = grt::SolveExecution::one_team;
+  for (const auto layout : {grt::TeamLayout::rows, grt::TeamLayout::nodes}) {
+    settings.one_team_layout = layout;
+    const auto in_team = solve_on<Space>(system, settings, initial);
+    const char* name = layout == grt::TeamLayout::rows ? "rows" : "nodes";
+    EXPECT_EQ(in_team.x.values, launched.x.values) << what << ", " << name;
+    EXPECT_EQ(in_team.report.status, launched.report.status) << what << ", " << name;
+    EXPECT_EQ(in_team.report.iterations, launched.report.iterations) << what << ", " << name;
+    EXPECT_EQ(in_team.report.relative_residual, launched.report.relative_residual) << what << ", " << name;
+    EXPECT_EQ(in_team.report.message, launched.report.message) << what << ", " << name;
+  }
+}
+
+}  // namespace
+
+TYPED_TEST(PressureSolver, MgCgInOneTeamIsTheLaunchedSolveBitForBit) {
+  // One team does the launched solve's operations in its order (the coarsest level repeating
+  // Eigen's solve), so every outcome must match exactly: convergence on several levels, on one
+  // level (the grid is its own coarsest), with an open wall and on odd sizes; a stall below
+  // round-off, the iteration limit, breakdown, a zero right-hand side and a converged guess.
+  using Mem = typename TypeParam::memory_space;
+  const auto converging = settings_for(SolverKind::multigrid_cg, 1e-10);
+  const HostField none;
+  expect_one_team_is_launched<TypeParam>(paper_like_system<TypeParam>(paper_cell(1e-3), 11), converging, none,
+                                         "three levels");
+  expect_one_team_is_launched<TypeParam>(paper_like_system<TypeParam>(paper_cell(4e-3), 12), converging, none,
+                                         "one level");
+  const auto open = paper_like_system<TypeParam>(grt::NodeGrid::for_cell(0.031, 0.047, 0.7e-3), 13, 0.25, 2e-5,
+                                                 {false, false, false, true});
+  expect_one_team_is_launched<TypeParam>(open, converging, none, "open wall, odd sizes");
+  const auto system = paper_like_system<TypeParam>(paper_cell(1e-3), 14);
+  expect_one_team_is_launched<TypeParam>(system, settings_for(SolverKind::multigrid_cg, 1e-19), none, "stall");
+  auto limited = converging;
+  limited.max_iterations = 2;
+  expect_one_team_is_launched<TypeParam>(system, limited, none, "iteration limit");
+  auto indefinite = system;
+  indefinite.op.storage = grt::NodeFieldDouble<Mem>("negative", system.op.ny, system.op.nx);
+  Kokkos::deep_copy(indefinite.op.storage, -1e3);
+  expect_one_team_is_launched<TypeParam>(indefinite, converging, none, "breakdown");
+  const auto solution = solve_on<TypeParam>(system, converging).x;
+  expect_one_team_is_launched<TypeParam>(system, converging, solution, "converged guess");
+  auto zero = system;
+  zero.rhs = grt::NodeFieldDouble<Mem>("zero", system.op.ny, system.op.nx);
+  expect_one_team_is_launched<TypeParam>(
+      zero, converging, grt::test::random_field(system.op.nx, system.op.ny, -5, 5, 15), "zero right-hand side");
+}

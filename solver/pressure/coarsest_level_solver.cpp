@@ -62,4 +62,27 @@ void CoarsestLevelSolver::solve(const double* b, double* x) const {
   Eigen::Map<Eigen::VectorXd>(x, n) = factorisation_->ldlt.solve(Eigen::Map<const Eigen::VectorXd>(b, n));
 }
 
+CoarsestLevelSolver::Factor CoarsestLevelSolver::factor() const {
+  const auto& ldlt = factorisation_->ldlt;
+  Eigen::SparseMatrix<double> lower = ldlt.matrixL().nestedExpression();
+  lower.makeCompressed();
+  const int n = factorisation_->nodes;
+  Factor f;
+  f.n = n;
+  f.column_starts.assign(lower.outerIndexPtr(), lower.outerIndexPtr() + n + 1);
+  f.rows.assign(lower.innerIndexPtr(), lower.innerIndexPtr() + lower.nonZeros());
+  f.values.assign(lower.valuePtr(), lower.valuePtr() + lower.nonZeros());
+  f.inverse_diagonal.resize(n);
+  for (int k = 0; k < n; ++k) f.inverse_diagonal[k] = 1.0 / ldlt.vectorD()[k];  // as Eigen's solve
+  const auto& p = ldlt.permutationP().indices();
+  const auto& p_inverse = ldlt.permutationPinv().indices();
+  if (p.size() == n) {
+    f.permutation.assign(p.data(), p.data() + n);
+    f.inverse_permutation.assign(p_inverse.data(), p_inverse.data() + n);
+  } else {  // no ordering: the identity
+    for (int k = 0; k < n; ++k) f.permutation.push_back(k), f.inverse_permutation.push_back(k);
+  }
+  return f;
+}
+
 }  // namespace grt

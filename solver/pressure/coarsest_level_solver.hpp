@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 namespace grt {
 
@@ -31,6 +32,16 @@ class CoarsestLevelSolver {
   bool factorise(const HostOperator& op);
   /// x = A⁻¹ b (host arrays of nx·ny entries, row by row).
   void solve(const double* b, double* x) const;
+
+  /// The factorisation P A Pᵀ = L D Lᵀ as plain arrays, for solving it in device code
+  /// (kernels/sparse_ldlt.hpp, which holds the meaning of each array and repeats solve()).
+  struct Factor {
+    int n = 0;
+    std::vector<int> column_starts, rows, permutation, inverse_permutation;
+    std::vector<double> values, inverse_diagonal;
+  };
+  /// The last factorisation's arrays.
+  Factor factor() const;
 
  private:
   struct Factorisation;

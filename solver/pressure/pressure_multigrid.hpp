@@ -30,11 +30,13 @@
 #include <Kokkos_Core.hpp>
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "kernels/stencil.hpp"
 #include "kernels/stencil_transfer.hpp"
 #include "solver/pressure/coarsest_level_solver.hpp"
+#include "solver/pressure/multigrid_in_team.hpp"
 
 namespace grt {
 
@@ -55,14 +57,21 @@ class Multigrid {
   explicit Multigrid(MultigridSettings settings = {});
 
   /// Builds the coarse levels of `fine` and factorises the coarsest one, reusing storage when
-  /// the sizes are those of the previous setup. Returns false if the coarsest operator is not
-  /// symmetric positive definite (then cycle() must not be called).
-  bool setup(const StencilOperator<Mem>& fine);
+  /// the sizes are those of the previous setup: with a launch per kernel and level, or all
+  /// levels in one team of `one_team_layout` (multigrid_in_team.hpp; the same bits). Returns
+  /// false if the coarsest operator is not symmetric positive definite (then cycle() must not
+  /// be called).
+  bool setup(const StencilOperator<Mem>& fine, std::optional<TeamLayout> one_team_layout = std::nullopt);
 
   /// One cycle improving x towards A⁻¹ b on the fine level (x is updated in place).
   void cycle(const Field& b, const Field& x);
   /// z = B r with B the symmetric cycle from zero: the preconditioner of MG-CG.
   void precondition(const Field& r, const Field& z);
+
+  /// The hierarchy of the last successful setup for preconditioning inside a kernel, with the
+  /// coarsest factorisation copied to the device; none for W-cycles or beyond
+  /// MultigridInTeam::max_levels levels.
+  std::optional<MultigridInTeam<Mem>> in_team();
 
   int level_count() const { return int(levels_.size()); }
   const StencilOperator<Mem>& level_operator(int level) const { return levels_[level].op; }
@@ -72,8 +81,11 @@ class Multigrid {
   struct Level {
     StencilOperator<Mem> op;
     Field b, x, r;
-    OperatorTransfer<Mem> to_coarse;  ///< transfer to the next level (none on the coarsest)
+    OperatorTransfer<Mem> to_coarse;                   ///< transfer to the next level (none on the coarsest)
+    stencil_detail::CoarseCellSums<Mem> coarse_cells;  ///< scratch of the next level's Galerkin product
   };
+  template <TeamLayout layout>
+  void coarsen_in_one_team();
   void cycle_on(int level);
   void solve_coarsest();
 
@@ -82,6 +94,7 @@ class Multigrid {
   std::vector<Level> levels_;
   CoarsestLevelSolver coarsest_;
   typename Field::HostMirror coarsest_b_, coarsest_x_;
+  SparseLdltFactor<Mem> device_factor_;
 };
 
 }  // namespace grt

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "kernels/execution_spaces.hpp"
+#include "solver/pressure/cg_in_team.hpp"
 
 namespace grt {
 
@@ -60,67 +61,73 @@ SolverSettings SolverSettings::defaults_for(SolverKind kind) {
 
 namespace pressure_detail {
 
-/// Applies the stopping rules of pressure_solver.hpp to the sequence of checked residuals.
+constexpr const char* coarsest_not_positive_definite = "the coarsest multigrid operator is not positive definite";
+constexpr const char* restarts_stalled = "the true residual did not fall by 1 % between two restarts";
+
+/// Why CG broke down: `what` (r.Mr or p.Ap) is `value`.
+std::string breakdown_detail(const char* what, double value) {
+  char detail[160];
+  std::snprintf(detail, sizeof detail, "%s = %.3e (the operator or the preconditioner is not positive definite)", what,
+                value);
+  return detail;
+}
+
+/// Applies the stopping rules of pressure_solver.hpp to the sequence of checked residuals, and
+/// words the outcome.
 class ConvergenceMonitor {
  public:
   ConvergenceMonitor(const SolverSettings& settings, double rhs_norm, double initial_residual_norm)
-      : settings_(settings), rhs_norm_(rhs_norm), initial_(initial_residual_norm), best_(initial_residual_norm) {}
+      : settings_(settings), rules_(settings, rhs_norm, initial_residual_norm) {}
+  /// Continues from the rules' state after a solve that applied them elsewhere (in a kernel).
+  ConvergenceMonitor(const SolverSettings& settings, const StoppingRules& rules) : settings_(settings), rules_(rules) {}
 
   /// Records the residual norm after `iteration`; returns the status that ends the solve, if any.
   std::optional<SolveStatus> check(int iteration, double residual_norm) {
-    iterations_ = iteration;
-    if (!std::isfinite(residual_norm) || residual_norm > settings_.divergence_factor * initial_)
-      return SolveStatus::diverged;
-    if (residual_norm <= settings_.relative_tolerance * rhs_norm_) return SolveStatus::converged;
-    if (residual_norm < 0.99 * best_) {
-      best_ = residual_norm;
-      checks_since_best_ = 0;
-    } else if (settings_.stall_window > 0 && ++checks_since_best_ >= settings_.stall_window) {
-      return SolveStatus::stalled;
-    }
-    if (iteration >= settings_.max_iterations) return SolveStatus::iteration_limit;
+    SolveStatus status;
+    if (rules_.ends(iteration, residual_norm, status)) return status;
     return std::nullopt;
   }
 
-  bool converged_at(double residual_norm) const { return residual_norm <= settings_.relative_tolerance * rhs_norm_; }
+  bool converged_at(double residual_norm) const { return rules_.converged_at(residual_norm); }
 
   SolveReport finish(SolveStatus status, double residual_norm, const std::string& detail = {}) const {
     SolveReport report;
     report.status = status;
-    report.iterations = iterations_;
-    report.relative_residual = residual_norm / rhs_norm_;
+    report.iterations = rules_.iterations;
+    report.relative_residual = residual_norm / rules_.rhs_norm;
+    const int iterations = rules_.iterations;
     char line[320];
     const char* kind = to_string(settings_.kind);
     const double r = report.relative_residual, tol = settings_.relative_tolerance;
     switch (status) {
       case SolveStatus::converged:
         std::snprintf(line, sizeof line, "%s converged in %d iterations: relative residual %.3e <= tolerance %.1e",
-                      kind, iterations_, r, tol);
+                      kind, iterations, r, tol);
         break;
       case SolveStatus::iteration_limit:
         std::snprintf(line, sizeof line,
                       "%s reached its iteration limit (%d) at relative residual %.3e > tolerance %.1e", kind,
-                      iterations_, r, tol);
+                      iterations, r, tol);
         break;
       case SolveStatus::stalled:
         if (detail.empty())
           std::snprintf(line, sizeof line,
                         "%s stalled after %d iterations at relative residual %.3e (tolerance %.1e): no 1 %% "
                         "decrease over %d checks",
-                        kind, iterations_, r, tol, settings_.stall_window);
+                        kind, iterations, r, tol, settings_.stall_window);
         else
           std::snprintf(line, sizeof line,
                         "%s stalled after %d iterations at relative residual %.3e (tolerance %.1e): %s", kind,
-                        iterations_, r, tol, detail.c_str());
+                        iterations, r, tol, detail.c_str());
         break;
       case SolveStatus::diverged:
         std::snprintf(line, sizeof line,
                       "%s diverged after %d iterations: relative residual %.3e is not finite or above %.0e x the "
                       "initial one",
-                      kind, iterations_, r, settings_.divergence_factor);
+                      kind, iterations, r, settings_.divergence_factor);
         break;
       default:
-        std::snprintf(line, sizeof line, "%s %s after %d iterations: %s", kind, to_string(status), iterations_,
+        std::snprintf(line, sizeof line, "%s %s after %d iterations: %s", kind, to_string(status), iterations,
                       detail.c_str());
         break;
     }
@@ -130,9 +137,7 @@ class ConvergenceMonitor {
 
  private:
   const SolverSettings& settings_;
-  double rhs_norm_, initial_, best_;
-  int checks_since_best_ = 0;
-  int iterations_ = 0;
+  StoppingRules rules_;
 };
 
 }  // namespace pressure_detail
@@ -148,6 +153,9 @@ void PressureLinearSolver<ExecSpace>::allocate_work(int nx, int ny) {
   z_ = Field("pressure_solver.z", ny, nx);
   p_ = Field("pressure_solver.p", ny, nx);
   q_ = Field("pressure_solver.q", ny, nx);
+  const std::size_t blocks = (std::size_t(nx) * ny + reduction_block_size - 1) / reduction_block_size;
+  block_sums_ = Kokkos::View<double*, Mem>("pressure_solver.block_sums", blocks);
+  in_team_outcome_ = Kokkos::View<double*, Mem>("pressure_solver.in_team_outcome", pressure_detail::outcome_entries);
 }
 
 template <class ExecSpace>
@@ -169,6 +177,8 @@ SolveReport PressureLinearSolver<ExecSpace>::solve(const StencilOperator<Mem>& o
                                                    const Observer& observe) {
   observe_ = observe;
   allocate_work(op.nx, op.ny);
+  if (runs_in_one_team(op))
+    if (auto report = solve_cg_in_team(op, b, x)) return *report;
   zero_fixed_nodes<ExecSpace>(op, x);  // the masked operator is symmetric on such vectors
   const double rhs_norm = node_norm<ExecSpace>(b);
   rhs_norm_ = rhs_norm;
@@ -217,7 +227,7 @@ SolveReport PressureLinearSolver<ExecSpace>::solve_multigrid(const StencilOperat
                                                              const Field& x, Monitor& monitor) {
   if (!multigrid_.setup(op))
     return monitor.finish(SolveStatus::breakdown, residual_norm(op, b, x, r_),
-                          "the coarsest multigrid operator is not positive definite");
+                          pressure_detail::coarsest_not_positive_definite);
   std::optional<SolveStatus> status;
   for (int it = 1; !status; ++it) {
     multigrid_.cycle(b, x);
@@ -231,16 +241,14 @@ SolveReport PressureLinearSolver<ExecSpace>::solve_cg(const StencilOperator<Mem>
                                                       Monitor& monitor) {
   if (!multigrid_.setup(op))
     return monitor.finish(SolveStatus::breakdown, residual_norm(op, b, x, r_),
-                          "the coarsest multigrid operator is not positive definite");
+                          pressure_detail::coarsest_not_positive_definite);
   auto precondition = [&] {  // z = M⁻¹ r: one symmetric cycle from zero
     multigrid_.precondition(r_, z_);
     return node_dot<ExecSpace>(r_, z_);
   };
   auto breakdown = [&](const char* what, double value) {
-    char detail[160];
-    std::snprintf(detail, sizeof detail, "%s = %.3e (the operator or the preconditioner is not positive definite)",
-                  what, value);
-    return monitor.finish(SolveStatus::breakdown, residual_norm(op, b, x, r_), detail);
+    return monitor.finish(SolveStatus::breakdown, residual_norm(op, b, x, r_),
+                          pressure_detail::breakdown_detail(what, value));
   };
   compute_residual<ExecSpace>(op, b, x, r_);
   double rz = precondition();
@@ -262,8 +270,7 @@ SolveReport PressureLinearSolver<ExecSpace>::solve_cg(const StencilOperator<Mem>
       if (it >= settings_.max_iterations) return monitor.finish(SolveStatus::iteration_limit, true_norm);
       // The recurrence keeps falling below round-off while b − A x does not: that is a stall.
       if (restarted_at > 0.0 && true_norm > 0.99 * restarted_at)
-        return monitor.finish(SolveStatus::stalled, true_norm,
-                              "the true residual did not fall by 1 % between two restarts");
+        return monitor.finish(SolveStatus::stalled, true_norm, pressure_detail::restarts_stalled);
       restarted_at = true_norm;
       compute_residual<ExecSpace>(op, b, x, r_);
       rz = precondition();
@@ -275,6 +282,73 @@ SolveReport PressureLinearSolver<ExecSpace>::solve_cg(const StencilOperator<Mem>
     node_axpby<ExecSpace>(1.0, z_, rz_next / rz, p_);
     rz = rz_next;
   }
+}
+
+template <class ExecSpace>
+bool PressureLinearSolver<ExecSpace>::runs_in_one_team(const StencilOperator<Mem>& op) const {
+  if (settings_.kind != SolverKind::multigrid_cg || observe_ || settings_.multigrid.cycle_index != 1) return false;
+  switch (settings_.execution) {
+    case SolveExecution::launches:
+      return false;
+    case SolveExecution::one_team:
+      return true;
+    case SolveExecution::automatic:
+      break;
+  }
+  return std::is_same_v<Mem, Kokkos::HostSpace> || long(op.nx) * op.ny <= settings_.one_team_max_device_nodes;
+}
+
+template <class ExecSpace>
+std::optional<SolveReport> PressureLinearSolver<ExecSpace>::solve_cg_in_team(const StencilOperator<Mem>& op,
+                                                                             const Field& b, const Field& x) {
+  const TeamLayout layout = settings_.one_team_layout.value_or(team_layout_for<Mem>);
+  const bool ready = multigrid_.setup(op, layout);
+  if (ready && multigrid_.level_count() > MultigridInTeam<Mem>::max_levels) return std::nullopt;
+  if (layout == TeamLayout::rows) return launch_cg_in_team<TeamLayout::rows>(op, b, x, ready);
+  return launch_cg_in_team<TeamLayout::nodes>(op, b, x, ready);
+}
+
+template <class ExecSpace>
+template <TeamLayout layout>
+SolveReport PressureLinearSolver<ExecSpace>::launch_cg_in_team(const StencilOperator<Mem>& op, const Field& b,
+                                                               const Field& x, bool multigrid_ready) {
+  using namespace pressure_detail;
+  CgInTeam<ExecSpace, layout> solve;
+  solve.op = op;
+  solve.b = b, solve.x = x, solve.r = r_, solve.z = z_, solve.p = p_, solve.q = q_;
+  if (multigrid_ready) solve.multigrid = *multigrid_.in_team();
+  solve.multigrid_ready = multigrid_ready;
+  solve.block_sums = block_sums_;
+  solve.rules = StoppingRules(settings_, 1.0, 0.0);
+  solve.outcome = in_team_outcome_;
+  Kokkos::parallel_for("grt::multigrid_cg_in_one_team", one_team_policy<ExecSpace>(solve), solve);
+  const auto outcome = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), in_team_outcome_);
+  StoppingRules state(settings_, outcome(rhs_norm_entry), 0.0);
+  state.iterations = int(outcome(iterations_entry));
+  rhs_norm_ = state.rhs_norm;
+  const ConvergenceMonitor monitor(settings_, state);
+  const auto status = SolveStatus(int(outcome(status_entry)));
+  const double residual = outcome(residual_entry), value = outcome(detail_value_entry);
+  std::string detail;
+  switch (InTeamDetail(int(outcome(detail_entry)))) {
+    case InTeamDetail::zero_rhs:
+      return ConvergenceMonitor(settings_, 1.0, 0.0).finish(SolveStatus::converged, 0.0);
+    case InTeamDetail::rz_not_positive:
+      detail = breakdown_detail("r.Mr", value);
+      break;
+    case InTeamDetail::pq_not_positive:
+      detail = breakdown_detail("p.Ap", value);
+      break;
+    case InTeamDetail::stalled_between_restarts:
+      detail = restarts_stalled;
+      break;
+    case InTeamDetail::coarsest_not_spd:
+      detail = coarsest_not_positive_definite;
+      break;
+    case InTeamDetail::none:
+      break;
+  }
+  return monitor.finish(status, residual, detail);
 }
 
 #define GRT_INSTANTIATE(Space) template class PressureLinearSolver<Space>;

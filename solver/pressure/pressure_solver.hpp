@@ -22,13 +22,10 @@
 #include <string>
 
 #include "kernels/stencil.hpp"
+#include "kernels/stencil_team.hpp"
 #include "solver/pressure/pressure_multigrid.hpp"
 
 namespace grt {
-
-namespace pressure_detail {
-class ConvergenceMonitor;
-}
 
 enum class SolverKind { jacobi, gauss_seidel, multigrid, multigrid_cg };
 enum class SolveStatus { converged, iteration_limit, stalled, diverged, breakdown, invalid_input };
@@ -40,8 +37,22 @@ std::optional<SolverKind> solver_kind_from_string(const std::string& name);
 /// The defaults, MG-CG at a relative residual of 1e-8, are the recommended setting: as fast as
 /// plain multigrid, robust where V-cycles stall, and an error six orders below the
 /// discretisation error (docs/pressure-solver.md §5).
+/// Where MG-CG runs: inside one kernel of one team (cg_in_team.hpp: one launch per solve, the
+/// same bits) or a launch per vector operation, smoothing and transfer. `automatic` takes one
+/// team on host spaces, and on devices for grids of at most one_team_max_device_nodes nodes,
+/// where launches cost more than the work; a solve with an observer always launches.
+enum class SolveExecution { automatic, launches, one_team };
+
 struct SolverSettings {
   SolverKind kind = SolverKind::multigrid_cg;
+  SolveExecution execution = SolveExecution::automatic;
+  /// On devices one team runs on one multiprocessor, so beyond some size launches win. This
+  /// bound is an estimate (one sweep over 16384 nodes ~ 16 per thread of a 1024-thread team),
+  /// not measured on a GPU.
+  long one_team_max_device_nodes = 16384;
+  /// The team's layout; default the memory space's (team_layout_for). Set, the tests run the
+  /// device layout on the host.
+  std::optional<TeamLayout> one_team_layout;
   double relative_tolerance = 1e-8;
   int max_iterations = 50;         ///< sweeps (Jacobi, GS), cycles (MG) or CG iterations
   int check_interval = 1;          ///< iterations between residual checks
@@ -63,6 +74,50 @@ struct SolveReport {
 
   bool converged() const { return status == SolveStatus::converged; }
 };
+
+namespace pressure_detail {
+
+/// The stopping rules above on the sequence of checked residual norms, in device code too (a
+/// solve inside a kernel stops where a launched one does).
+struct StoppingRules {
+  double relative_tolerance = 0.0, divergence_factor = 0.0;
+  int max_iterations = 0, stall_window = 0;
+  double rhs_norm = 1.0, best = 0.0, initial = 0.0;
+  int checks_since_best = 0, iterations = 0;
+
+  StoppingRules() = default;
+  StoppingRules(const SolverSettings& s, double rhs_norm_in, double initial_residual_norm)
+      : relative_tolerance(s.relative_tolerance),
+        divergence_factor(s.divergence_factor),
+        max_iterations(s.max_iterations),
+        stall_window(s.stall_window),
+        rhs_norm(rhs_norm_in),
+        best(initial_residual_norm),
+        initial(initial_residual_norm) {}
+
+  KOKKOS_INLINE_FUNCTION bool converged_at(double residual_norm) const {
+    return residual_norm <= relative_tolerance * rhs_norm;
+  }
+  /// Records the residual norm after `iteration`; true, with `status`, when that ends the solve.
+  KOKKOS_INLINE_FUNCTION bool ends(int iteration, double residual_norm, SolveStatus& status) {
+    iterations = iteration;
+    const bool finite = residual_norm - residual_norm == 0.0;  // false for NaN and ±inf
+    if (!finite || residual_norm > divergence_factor * initial) return status = SolveStatus::diverged, true;
+    if (converged_at(residual_norm)) return status = SolveStatus::converged, true;
+    if (residual_norm < 0.99 * best) {
+      best = residual_norm;
+      checks_since_best = 0;
+    } else if (stall_window > 0 && ++checks_since_best >= stall_window) {
+      return status = SolveStatus::stalled, true;
+    }
+    if (iteration >= max_iterations) return status = SolveStatus::iteration_limit, true;
+    return false;
+  }
+};
+
+class ConvergenceMonitor;
+
+}  // namespace pressure_detail
 
 template <class ExecSpace>
 class PressureLinearSolver {
@@ -90,6 +145,12 @@ class PressureLinearSolver {
   SolveReport solve_relaxation(const StencilOperator<Mem>& op, const Field& b, const Field& x, Monitor& monitor);
   SolveReport solve_multigrid(const StencilOperator<Mem>& op, const Field& b, const Field& x, Monitor& monitor);
   SolveReport solve_cg(const StencilOperator<Mem>& op, const Field& b, const Field& x, Monitor& monitor);
+  /// Whether this solve runs in one team (SolveExecution).
+  bool runs_in_one_team(const StencilOperator<Mem>& op) const;
+  /// MG-CG in one kernel (cg_in_team.hpp); none when the hierarchy cannot run there.
+  std::optional<SolveReport> solve_cg_in_team(const StencilOperator<Mem>& op, const Field& b, const Field& x);
+  template <TeamLayout layout>
+  SolveReport launch_cg_in_team(const StencilOperator<Mem>& op, const Field& b, const Field& x, bool multigrid_ready);
   /// ‖b − A x‖, with `scratch` overwritten by the residual.
   double residual_norm(const StencilOperator<Mem>& op, const Field& b, const Field& x, const Field& scratch);
   /// Tells the observer, then applies the stopping rules.
@@ -100,6 +161,7 @@ class PressureLinearSolver {
   double rhs_norm_ = 0.0;
   Multigrid<ExecSpace> multigrid_;
   Field r_, z_, p_, q_;  // residual and work vectors (Jacobi's second iterate is z_)
+  Kokkos::View<double*, Mem> block_sums_, in_team_outcome_;  // for the solve in one team
 };
 
 }  // namespace grt
