@@ -14,6 +14,10 @@
 //      curve <grid> <solver> <seconds> <iterations> <rel_residual> <rel_error>
 //    and the time, iterations and error at 1e-6 and at 1e-10 as a line "table ...", also as
 //    the counters t_1e-06_s, it_1e-06, t_1e-10_s, it_1e-10 (−1: not reached).
+// 3. MG-CG at its default 1e-8 from zero, setup included, with a launch per step or in one
+//    team (BM_MgCgExecution/<grid>/<launches|one_team>), on the paper scene's 81 × 98 grid and
+//    the three above: on a GPU this says up to which size one team wins
+//    (SolverSettings::one_team_max_device_nodes).
 
 #include <Kokkos_Core.hpp>
 #include <Kokkos_Timer.hpp>
@@ -288,6 +292,25 @@ void BM_Solver(benchmark::State& state, int refinement, grt::SolverKind kind) {
   state.counters["final_residual"] = best.back().residual;
 }
 
+/// One MG-CG solve to the default 1e-8 from zero, launched step by step or in one team
+/// (SolverSettings::execution): on a GPU, where the two cross over is what
+/// one_team_max_device_nodes should say.
+void BM_MgCgExecution(benchmark::State& state, grt::NodeGrid grid, grt::SolveExecution execution) {
+  const auto& p = paper_system(grid);
+  auto settings = grt::SolverSettings::defaults_for(grt::SolverKind::multigrid_cg);
+  settings.execution = execution;
+  grt::PressureLinearSolver<Space> solver(settings);
+  Field x("x", grid.ny, grid.nx);
+  int iterations = 0;
+  for (auto _ : state) {
+    Kokkos::deep_copy(x, 0.0);
+    iterations = solver.solve(p.system.op, p.system.rhs, x).iterations;
+    Kokkos::fence();
+  }
+  state.counters["iterations"] = iterations;
+  label_with_grid(state, grid.nx, grid.ny);
+}
+
 const bool registered = [] {
   const std::pair<const char*, void (*)(benchmark::State&)> kernels[] = {
       {"BM_StencilApply", BM_StencilApply},
@@ -315,6 +338,13 @@ const bool registered = [] {
           ->UseManualTime()
           ->Unit(benchmark::kMillisecond)
           ->Iterations(1);
+    }
+  const grt::NodeGrid paper_scene_grid = grt::NodeGrid::for_cell(0.028, 0.034, 0.35e-3);  // scenes/prl2007-140um.toml
+  for (const auto& grid : {paper_scene_grid, paper_grid(1), paper_grid(2), paper_grid(4)})
+    for (const auto execution : {grt::SolveExecution::launches, grt::SolveExecution::one_team}) {
+      const std::string name = "BM_MgCgExecution/" + grid_name(grid) + "/" +
+                               (execution == grt::SolveExecution::launches ? "launches" : "one_team");
+      benchmark::RegisterBenchmark(name.c_str(), BM_MgCgExecution, grid, execution)->Unit(benchmark::kMillisecond);
     }
   return true;
 }();
