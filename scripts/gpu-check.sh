@@ -103,15 +103,18 @@ step paper_scene timeout "$PAPER_LIMIT_S" "$BIN/grt-kokkos" run scenes/prl2007-1
 
 # Benchmarks: the whole step of the built-in scene, and the kernels at their largest sizes with a
 # short minimum time (Google Benchmark 1.7: seconds without a unit).
+# The simulation bench also logs its launches per step by kernel label (bench_simulation.log);
+# BM_MgCgExecution says up to which grid one team beats launches for MG-CG on this GPU
+# (SolverSettings::one_team_max_device_nodes).
 bench() {
   local name=$1 filter=$2
-  step "bench_$name" "$BIN/grt-bench-$name" "--benchmark_filter=$filter" --benchmark_min_time=0.05 \
-    --benchmark_out="$OUT/bench-$name.json" --benchmark_out_format=json
+  step "bench_$name" env GRT_BENCH_LAUNCH_LABELS=1 "$BIN/grt-bench-$name" "--benchmark_filter=$filter" \
+    --benchmark_min_time=0.05 --benchmark_out="$OUT/bench-$name.json" --benchmark_out_format=json
 }
 bench simulation '.'
 bench kernels 'BM_Triad/16777216|BM_DeterministicDot'
 bench smoothing 'N:1000000'
 bench contacts '(BM_BinGrains|BM_DetectContacts|BM_ColourContacts|BM_WarmStartImpulses)/1000000'
-bench pressure 'BM_StencilApply|BM_RedBlackSweep|BM_FourColour|BM_Restrict|BM_Prolongate'
+bench pressure 'BM_StencilApply|BM_RedBlackSweep|BM_FourColour|BM_Restrict|BM_Prolongate|BM_MgCgExecution'
 
 finish ""
