@@ -16,6 +16,20 @@ namespace grt {
 
 inline constexpr std::size_t reduction_block_size = 1024;
 
+/// The number of blocks of [0, n).
+KOKKOS_INLINE_FUNCTION std::size_t reduction_block_count(std::size_t n) {
+  return (n + reduction_block_size - 1) / reduction_block_size;
+}
+
+/// fold(i, acc) for the entries i of block `block` of [0, n), in increasing order: the order
+/// within a block of every deterministic reduction (also kernels/stencil_team.hpp's).
+template <class Acc, class Fold>
+KOKKOS_INLINE_FUNCTION void fold_block(std::size_t block, std::size_t n, const Fold& fold, Acc& acc) {
+  const std::size_t begin = block * reduction_block_size;
+  const std::size_t end = begin + reduction_block_size < n ? begin + reduction_block_size : n;
+  for (std::size_t i = begin; i < end; ++i) fold(i, acc);
+}
+
 /// Folds fold(i, acc) for i in [0, n) into an Acc, in a fixed order: each block of
 /// reduction_block_size entries from a value-initialised Acc, in parallel across blocks, then the
 /// blocks joined in block order on the host. For several sums and maxima in one pass. Acc is an
@@ -26,17 +40,15 @@ inline constexpr std::size_t reduction_block_size = 1024;
 template <class ExecSpace, class Acc, class Fold>
 Acc deterministic_fold(const std::string& label, std::size_t n, Fold fold,
                        Kokkos::View<Acc*, typename ExecSpace::memory_space>& block_values) {
-  const std::size_t blocks = (n + reduction_block_size - 1) / reduction_block_size;
+  const std::size_t blocks = reduction_block_count(n);
   if (block_values.extent(0) < blocks)
     block_values = Kokkos::View<Acc*, typename ExecSpace::memory_space>(
         Kokkos::view_alloc(label, Kokkos::WithoutInitializing), blocks);
   auto values = block_values;
   Kokkos::parallel_for(
       label, Kokkos::RangePolicy<ExecSpace>(0, blocks), KOKKOS_LAMBDA(const std::size_t b) {
-        const std::size_t begin = b * reduction_block_size;
-        const std::size_t end = begin + reduction_block_size < n ? begin + reduction_block_size : n;
         Acc acc{};
-        for (std::size_t i = begin; i < end; ++i) fold(i, acc);
+        fold_block(b, n, fold, acc);
         values(b) = acc;
       });
   auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), block_values);

@@ -229,14 +229,6 @@ KOKKOS_INLINE_FUNCTION void update_colour_row(const StencilOperator<Mem>& op, co
   for (int i = nine ? (colour & 1) : (j + colour) & 1; i < op.nx; i += 2)
     x(j, i) = relaxed_value(op, nine, masked, b, x, j, i);
 }
-template <class Mem>
-struct ColourRows {
-  StencilOperator<Mem> op;
-  NodeFieldDouble<Mem> b, x;
-
-  int count() const { return colour_row_count(op); }
-  void update(int colour, int row) const { update_colour_row(op, b, x, colour, row); }
-};
 
 /// The nodes of one Gauss–Seidel colour one by one, for device threads: node k of the colour
 /// and its update (nothing for the k that fall beyond the grid).
@@ -257,14 +249,14 @@ KOKKOS_INLINE_FUNCTION void update_colour_node(const StencilOperator<Mem>& op, c
 }  // namespace stencil_detail
 
 /// Gauss–Seidel update of every node of `colour`, in place: on host spaces a row per task
-/// (ColourRows), on devices a thread per node of the colour (coalesced along i).
+/// (update_colour_row), on devices a thread per node of the colour (coalesced along i).
 template <class ExecSpace, class Mem>
 void gauss_seidel_colour(const StencilOperator<Mem>& op, const NodeFieldDouble<Mem>& b, const NodeFieldDouble<Mem>& x,
                          int colour) {
   if constexpr (std::is_same_v<Mem, Kokkos::HostSpace>) {
-    const stencil_detail::ColourRows<Mem> rows{op, b, x};
-    Kokkos::parallel_for("grt::gauss_seidel_colour", Kokkos::RangePolicy<ExecSpace>(0, rows.count()),
-                         [=](const int row) { rows.update(colour, row); });
+    Kokkos::parallel_for("grt::gauss_seidel_colour",
+                         Kokkos::RangePolicy<ExecSpace>(0, stencil_detail::colour_row_count(op)),
+                         [=](const int row) { stencil_detail::update_colour_row(op, b, x, colour, row); });
   } else {
     Kokkos::parallel_for(
         "grt::gauss_seidel_colour", Kokkos::RangePolicy<ExecSpace>(0, stencil_detail::colour_node_count(op)),
@@ -280,32 +272,6 @@ void gauss_seidel_sweep(const StencilOperator<Mem>& op, const NodeFieldDouble<Me
                         bool reversed = false) {
   const int colours = colour_count(op.nine_point());
   for (int c = 0; c < colours; ++c) gauss_seidel_colour<ExecSpace>(op, b, x, reversed ? colours - 1 - c : c);
-}
-
-/// `sweeps` Gauss–Seidel sweeps (gauss_seidel_sweep, in the same colour order). On host spaces
-/// all of them in one parallel region, a barrier after each colour: the same updates, so the
-/// same bits, without a fork and join per colour and sweep (multigrid smooths each coarse
-/// level with 4 sweeps of 4 colours, twice per cycle). On devices a launch per colour.
-template <class ExecSpace, class Mem>
-void gauss_seidel_sweeps(const StencilOperator<Mem>& op, const NodeFieldDouble<Mem>& b, const NodeFieldDouble<Mem>& x,
-                         int sweeps, bool reversed = false) {
-  if constexpr (!std::is_same_v<Mem, Kokkos::HostSpace>) {
-    for (int s = 0; s < sweeps; ++s) gauss_seidel_sweep<ExecSpace>(op, b, x, reversed);
-  } else {
-    using Policy = Kokkos::TeamPolicy<ExecSpace>;
-    const stencil_detail::ColourRows<Mem> rows{op, b, x};
-    const int colours = colour_count(op.nine_point());
-    Kokkos::parallel_for("grt::gauss_seidel_sweeps_region", Policy(1, ExecSpace().concurrency()),
-                         [=](const typename Policy::member_type& team) {
-                           for (int s = 0; s < sweeps; ++s)
-                             for (int c = 0; c < colours; ++c) {
-                               const int colour = reversed ? colours - 1 - c : c;
-                               Kokkos::parallel_for(Kokkos::TeamThreadRange(team, rows.count()),
-                                                    [&](const int row) { rows.update(colour, row); });
-                               team.team_barrier();
-                             }
-                         });
-  }
 }
 
 /// v = 0 at the fixed nodes of op (no-op without fixed nodes).

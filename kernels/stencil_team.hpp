@@ -4,7 +4,7 @@
 // the same per-node updates and the same blocked sums, so the same bits as the launches, with
 // a team barrier where a launch would end. On a small grid a launch costs more than its work
 // (microseconds on a GPU); one team has no launches to pay, and on host spaces no fork and
-// join either.
+// join either. Multigrid's smoother, gauss_seidel_sweeps, is one team on host spaces too.
 //
 // Layouts: TeamLayout::rows gives each thread whole rows, the row as an inner loop (host
 // spaces, as stencil.hpp's for_each_node); TeamLayout::nodes gives each thread single nodes,
@@ -75,6 +75,23 @@ KOKKOS_INLINE_FUNCTION void team_gauss_seidel_sweeps(const Member& team, const S
     }
 }
 
+/// `sweeps` Gauss–Seidel sweeps (gauss_seidel_sweep, in the same colour order). On host spaces
+/// all of them in one team (team_gauss_seidel_sweeps), a barrier after each colour: the same
+/// updates, so the same bits, without a fork and join per colour and sweep (multigrid smooths
+/// each coarse level with 4 sweeps of 4 colours, twice per cycle). On devices a launch per colour.
+template <class ExecSpace, class Mem>
+void gauss_seidel_sweeps(const StencilOperator<Mem>& op, const NodeFieldDouble<Mem>& b, const NodeFieldDouble<Mem>& x,
+                         int sweeps, bool reversed = false) {
+  if constexpr (!std::is_same_v<Mem, Kokkos::HostSpace>) {
+    for (int s = 0; s < sweeps; ++s) gauss_seidel_sweep<ExecSpace>(op, b, x, reversed);
+  } else {
+    const auto smooth = [=](const typename Kokkos::TeamPolicy<ExecSpace>::member_type& team) {
+      team_gauss_seidel_sweeps<TeamLayout::rows>(team, op, b, x, sweeps, reversed);
+    };
+    Kokkos::parallel_for("grt::gauss_seidel_sweeps_region", one_team_policy<ExecSpace>(smooth), smooth);
+  }
+}
+
 /// r = b − A x (compute_residual).
 template <TeamLayout layout, class Member, class Mem>
 KOKKOS_INLINE_FUNCTION void team_residual(const Member& team, const StencilOperator<Mem>& op,
@@ -102,9 +119,8 @@ KOKKOS_INLINE_FUNCTION void team_restrict(const Member& team, const Transfer& tr
                                           const NodeFieldDouble<Mem>& coarse) {
   const bool masked = coarse_op.has_fixed_nodes();
   team_for_each_node<layout>(team, transfer.ay.coarse_n, transfer.ax.coarse_n, [&](int J, int I) {
-    coarse(J, I) = stencil_detail::fixed_at(coarse_op, masked, J, I)
-                       ? 0.0
-                       : stencil_detail::transpose_gather(transfer, J, I, [&](int j, int i) { return fine(j, i); });
+    coarse(J, I) =
+        stencil_detail::fixed_at(coarse_op, masked, J, I) ? 0.0 : stencil_detail::restricted(transfer, fine, J, I);
   });
 }
 
@@ -157,12 +173,11 @@ KOKKOS_INLINE_FUNCTION double team_node_dot(const Member& team, const NodeFieldD
                                             const NodeFieldDouble<Mem>& b,
                                             const Kokkos::View<double*, Mem>& block_sums) {
   const std::size_t nx = a.extent(1), n = a.extent(0) * nx;
-  const std::size_t blocks = (n + reduction_block_size - 1) / reduction_block_size;
+  const std::size_t blocks = reduction_block_count(n);
   Kokkos::parallel_for(Kokkos::TeamThreadRange(team, blocks), [&](const std::size_t block) {
-    const std::size_t begin = block * reduction_block_size;
-    const std::size_t end = begin + reduction_block_size < n ? begin + reduction_block_size : n;
     double sum{};
-    for (std::size_t k = begin; k < end; ++k) sum += a(k / nx, k % nx) * b(k / nx, k % nx);
+    fold_block(
+        block, n, [&](const std::size_t k, double& acc) { acc += a(k / nx, k % nx) * b(k / nx, k % nx); }, sum);
     block_sums(block) = sum;
   });
   team.team_barrier();

@@ -183,6 +183,20 @@ KOKKOS_INLINE_FUNCTION double transpose_gather(const Transfer& t, int J, int I, 
   return sum;
 }
 
+/// (Pᵀ fine)(J, I).
+template <class Transfer, class Fine>
+KOKKOS_INLINE_FUNCTION double restricted(const Transfer& t, const Fine& fine, int J, int I) {
+  return transpose_gather(t, J, I, [&](int j, int i) { return fine(j, i); });
+}
+
+/// (P coarse)(j, i).
+template <class Transfer, class Coarse>
+KOKKOS_INLINE_FUNCTION double prolongated(const Transfer& t, const Coarse& coarse, int j, int i) {
+  const Parents p = parents(t, j, i);
+  return p.w[0] * coarse(p.jl, p.il) + p.w[1] * coarse(p.jl, p.ih) + p.w[2] * coarse(p.jh, p.il) +
+         p.w[3] * coarse(p.jh, p.ih);
+}
+
 /// Flux-continuous interpolation along a line of `count` (1..3) conductances t[0..count−1]
 /// from the lower coarse node (0) to the upper one (count): the share of the line's resistance
 /// Σ 1/t between the lower node and position k. In product form, so that a zero conductance
@@ -304,9 +318,8 @@ template <class ExecSpace, class Transfer, class Mem>
 void restrict_transpose(const Transfer& transfer, const NodeFieldDouble<Mem>& fine,
                         const NodeFieldDouble<Mem>& coarse) {
   for_each_node<ExecSpace>(
-      "grt::restrict_transpose", transfer.ay.coarse_n, transfer.ax.coarse_n, KOKKOS_LAMBDA(const int J, const int I) {
-        coarse(J, I) = stencil_detail::transpose_gather(transfer, J, I, [&](int j, int i) { return fine(j, i); });
-      });
+      "grt::restrict_transpose", transfer.ay.coarse_n, transfer.ax.coarse_n,
+      KOKKOS_LAMBDA(const int J, const int I) { coarse(J, I) = stencil_detail::restricted(transfer, fine, J, I); });
 }
 
 /// Prolongation fine = P coarse, or fine += P coarse when `add` (the multigrid correction).
@@ -315,9 +328,7 @@ void prolongate(const Transfer& transfer, const NodeFieldDouble<Mem>& coarse, co
                 bool add) {
   for_each_node<ExecSpace>(
       "grt::prolongate", transfer.ay.fine_n, transfer.ax.fine_n, KOKKOS_LAMBDA(const int j, const int i) {
-        const auto p = stencil_detail::parents(transfer, j, i);
-        const double value = p.w[0] * coarse(p.jl, p.il) + p.w[1] * coarse(p.jl, p.ih) + p.w[2] * coarse(p.jh, p.il) +
-                             p.w[3] * coarse(p.jh, p.ih);
+        const double value = stencil_detail::prolongated(transfer, coarse, j, i);
         fine(j, i) = add ? fine(j, i) + value : value;
       });
 }

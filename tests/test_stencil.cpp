@@ -11,6 +11,7 @@
 
 #include "backends.hpp"
 #include "kernels/stencil.hpp"
+#include "kernels/stencil_team.hpp"
 #include "stencil_runs.hpp"
 
 namespace {

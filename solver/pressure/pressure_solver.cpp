@@ -153,7 +153,7 @@ void PressureLinearSolver<ExecSpace>::allocate_work(int nx, int ny) {
   z_ = Field("pressure_solver.z", ny, nx);
   p_ = Field("pressure_solver.p", ny, nx);
   q_ = Field("pressure_solver.q", ny, nx);
-  const std::size_t blocks = (std::size_t(nx) * ny + reduction_block_size - 1) / reduction_block_size;
+  const std::size_t blocks = reduction_block_count(std::size_t(nx) * ny);
   block_sums_ = Kokkos::View<double*, Mem>("pressure_solver.block_sums", blocks);
   in_team_outcome_ = Kokkos::View<double*, Mem>("pressure_solver.in_team_outcome", pressure_detail::outcome_entries);
 }
