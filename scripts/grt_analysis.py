@@ -168,9 +168,11 @@ def _text(value):
 
 
 def onset_time_s(time_s, interface_height_m, amplitude_m):
-    """The first time the interface's RMS deviation from its mean height reaches amplitude_m
-    (fingers have formed), or NaN if it never does. interface_height_m: (times, nx)."""
-    heights = np.asarray(interface_height_m, dtype=float)
+    """The first time the interface's RMS deviation from its mean height, over the interior
+    columns 1 .. nx - 2, reaches amplitude_m (fingers have formed), or NaN if it never does; the
+    wall columns are left out as grt::onset_time_s does (docs/analysis.md, "Onset").
+    interface_height_m: (times, nx), nx >= 3."""
+    heights = np.asarray(interface_height_m, dtype=float)[:, 1:-1]
     rms = np.sqrt(np.mean((heights - heights.mean(axis=-1, keepdims=True)) ** 2, axis=-1))
     reached = np.nonzero(rms >= amplitude_m)[0]
     return float(time_s[reached[0]]) if reached.size else float("nan")

@@ -1,6 +1,7 @@
 // The onset time (solver/analysis/onset.hpp) on interfaces with a known roughness: the RMS
-// deviation of a square wave of amplitude a is a, so the onset is the first frame whose a reaches
-// the amplitude asked for; a flat interface never reaches it.
+// deviation of a square wave of amplitude a is a, over the interior columns too (an even number of
+// them), so the onset is the first frame whose a reaches the amplitude asked for; a flat interface
+// never reaches it, and neither does one that is flat but for its two wall columns.
 
 #include <gtest/gtest.h>
 
@@ -40,9 +41,20 @@ TEST(Onset, FlatInterfaceHasNone) {
   EXPECT_TRUE(std::isnan(grt::onset_time_s({0.0, 0.1}, square_waves({0.0, 0.0}), columns, 1e-9)));
 }
 
+TEST(Onset, LeavesTheWallColumnsOut) {
+  // 70 um seed 3 of the scale series at t = 0: a dilute wall node inside the packing put both
+  // wall columns' interface 12 mm above the others'.
+  std::vector<double> heights_m = square_waves({0.0, 0.0});
+  for (std::size_t row : {0, 1}) heights_m[row * columns] = heights_m[row * columns + columns - 1] = 17e-3;
+  EXPECT_TRUE(std::isnan(grt::onset_time_s({0.0, 0.1}, heights_m, columns, 1e-9)));
+  heights_m[columns + 1] += 2e-3;  // one interior column of the second frame
+  EXPECT_EQ(grt::onset_time_s({0.0, 0.1}, heights_m, columns, 0.5e-3), 0.1);
+}
+
 TEST(Onset, RefusesHeightsThatDoNotFitTheFrames) {
   EXPECT_THROW(grt::onset_time_s({0.0, 0.1}, square_waves({0.0}), columns, 1e-3), std::invalid_argument);
   EXPECT_THROW(grt::onset_time_s({0.0}, {}, 0, 1e-3), std::invalid_argument);
+  EXPECT_THROW(grt::onset_time_s({0.0}, {5e-3, 5e-3}, 2, 1e-3), std::invalid_argument);
 }
 
 }  // namespace
