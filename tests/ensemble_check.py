@@ -145,6 +145,27 @@ def check_bands(directory, scene, members):
             fail("summary.h5: /scenes/%s seeds %s" % (scene, list(group.attrs["seeds"])))
 
 
+def check_step_wall_time(directory, member, parts):
+    """The member's step_wall_time_s is the sum of its parts' phase times, every row of each (a
+    different order of summation: to 1e-12); its scene's total is the sum over its members."""
+    with h5py.File(os.path.join(directory, "summary.h5"), "r") as f:
+        attrs = f["members"][member].attrs
+        expected = 0.0
+        for part in parts:
+            with h5py.File(os.path.join(directory, part), "r") as p:
+                expected += float(np.nansum(p["stats/phase_wall_time_s"][()]))
+        if list(attrs["outputs"]) != parts or not expected > 0.0 or \
+                not np.isclose(attrs["step_wall_time_s"], expected, rtol=1e-12, atol=0.0):
+            fail("summary.h5: %s step_wall_time_s %r over %s, expected %r over %s" %
+                 (member, attrs["step_wall_time_s"], list(attrs["outputs"]), expected, parts))
+        scene = f["scenes"][str(attrs["scene_name"])]
+        members = [n for n in f["members"] if f["members"][n].attrs["scene_name"] == attrs["scene_name"]]
+        total = sum(f["members"][n].attrs["step_wall_time_s"] for n in members)
+        if not np.isclose(scene.attrs["step_wall_time_s_total"], total, rtol=1e-12, atol=0.0):
+            fail("summary.h5: step_wall_time_s_total %r, its members' sum %r" %
+                 (scene.attrs["step_wall_time_s_total"], total))
+
+
 def mtimes(directory, names):
     return {n: os.stat(os.path.join(directory, n)).st_mtime_ns for n in names}
 
@@ -222,13 +243,15 @@ def check_sequential(program, directory):
             fail("tiny-seed%d was not continued from its checkpoint:\n%s" % (s, output))
         same_series(ens, "tiny-seed%d" % s, run_alone(program, directory, s, later))
     expect_statuses(ens, {"tiny-seed5": "ok", "tiny-seed6": "ok"})
+    check_step_wall_time(ens, "tiny-seed5", ["tiny-seed5.h5", "tiny-seed5-resume1.h5"])
     for band in ("std", "minmax"):
         png = os.path.join(ens, "bands-%s.png" % band)
         expect([sys.executable, BANDS_SCRIPT, os.path.join(ens, "summary.h5"), "--band", band, "-o", png], directory, 0)
         if os.path.getsize(png) == 0:
             fail("scripts/ensemble_bands.py wrote an empty %s" % png)
     print("one process: --member, --summary-only, the rest run by a plain call, bit-identical to a run alone; "
-          "continued from checkpoints to a later end, the series those of one run; the bands drawn")
+          "continued from checkpoints to a later end, the series those of one run and the step wall time that "
+          "of both parts; the bands drawn")
 
 
 def main():

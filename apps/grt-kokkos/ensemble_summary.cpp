@@ -24,7 +24,17 @@ struct MemberSeries {
   double dx_m = 0.0;
   double grain_diameter_m = not_measured;
   double end_time_s = not_measured;  ///< of its last frame
+  double step_wall_time_s = 0.0;     ///< Σ of /stats/phase_wall_time_s, every row
 };
+
+/// The wall time the file's steps took; 0 for an output without phase times.
+double step_wall_time_s(const OutputReader& reader) {
+  if (!reader.has_dataset("/stats/phase_wall_time_s")) return 0.0;
+  double sum_s = 0.0;
+  for (double t : reader.doubles("/stats/phase_wall_time_s"))
+    if (std::isfinite(t)) sum_s += t;
+  return sum_s;
+}
 
 /// /analysis of the file if it has one, else the analysis of its frames.
 void read_analysis(const OutputReader& reader, MemberSeries& s) {
@@ -55,6 +65,7 @@ MemberSeries read_series(const std::string& path) {
   s.gas_content_Pa_m2 = reader.doubles("/stats/gas_content_Pa_m2");
   s.dx_m = reader.grid().dx_m;
   s.grain_diameter_m = reader.grain_diameter_m();
+  s.step_wall_time_s = step_wall_time_s(reader);
   const std::vector<double> frame_time_s = reader.time_s();
   if (!frame_time_s.empty()) s.end_time_s = frame_time_s.back();
   return s;
@@ -73,7 +84,8 @@ void replace_tail(std::vector<T>& values, std::size_t keep, const std::vector<T>
 }
 
 /// `next`, the continuation of a run from its checkpoint, replaces what `all` holds from next's
-/// first row on (the rows after that checkpoint of a run killed later).
+/// first row on (the rows after that checkpoint of a run killed later). The wall time of the
+/// replaced rows was spent all the same, so it stays in the sum.
 void append_part(MemberSeries& all, const MemberSeries& next) {
   const std::size_t rows = rows_before(all.time_s, next.time_s);
   replace_tail(all.mean_k_per_m, rows, next.mean_k_per_m);
@@ -84,6 +96,7 @@ void append_part(MemberSeries& all, const MemberSeries& next) {
   replace_tail(all.gas_content_Pa_m2, steps, next.gas_content_Pa_m2);
   replace_tail(all.stats_time_s, steps, next.stats_time_s);
   all.end_time_s = next.end_time_s;
+  all.step_wall_time_s += next.step_wall_time_s;
 }
 
 /// max |G/G(0) − 1| over the steps; NaN with the gas off (G is NaN then) or without steps.
@@ -106,6 +119,7 @@ void add_outputs(MemberSummary& s, const MemberFiles& files) {
   s.sigma_k_per_m = all.sigma_k_per_m;
   s.grain_diameter_m = all.grain_diameter_m;
   s.end_time_s = all.end_time_s;
+  s.step_wall_time_s = all.step_wall_time_s;
   s.gas_content_drift = gas_content_drift(all.gas_content_Pa_m2);
   // One node spacing: the smallest finger the solid fraction resolves (scripts/run_summary.py).
   if (all.columns > 0) s.onset_time_s = onset_time_s(all.time_s, all.interface_height_m, all.columns, all.dx_m);
@@ -222,6 +236,7 @@ SceneSummary summarise_scene(const std::vector<MemberSummary>& members, const En
     ++scene.members;
     if (std::isfinite(m.wall_time_s))
       scene.wall_time_s_total = (std::isnan(scene.wall_time_s_total) ? 0.0 : scene.wall_time_s_total) + m.wall_time_s;
+    scene.step_wall_time_s_total += m.step_wall_time_s;
     if (m.status == MemberStatus::failed) ++scene.members_failed;
     if (m.status != MemberStatus::ok) continue;
     ++scene.members_ok;
@@ -248,14 +263,15 @@ EnsembleSummary summarise_ensemble(const std::vector<EnsembleMember>& members, c
 
 std::string members_csv(const EnsembleSummary& summary) {
   std::string text =
-      "member,scene,seed,status,exit_code,rank,wall_time_s,grain_diameter_m,end_time_s,onset_time_s,"
+      "member,scene,seed,status,exit_code,rank,wall_time_s,step_wall_time_s,grain_diameter_m,end_time_s,onset_time_s,"
       "gas_content_drift,final_mean_k_per_m,final_sigma_k_per_m,error\n";
   for (const MemberSummary& m : summary.members) {
     const bool has_series = !m.mean_k_per_m.empty();
     text += m.name + "," + m.scene_name + "," + std::to_string(m.seed) + "," + to_string(m.status) + "," +
             std::to_string(m.exit_code) + "," + std::to_string(m.rank) + "," + exact(m.wall_time_s) + "," +
-            exact(m.grain_diameter_m) + "," + exact(m.end_time_s) + "," + exact(m.onset_time_s) + "," +
-            exact(m.gas_content_drift) + "," + exact(has_series ? m.mean_k_per_m.back() : not_measured) + "," +
+            exact(m.step_wall_time_s) + "," + exact(m.grain_diameter_m) + "," + exact(m.end_time_s) + "," +
+            exact(m.onset_time_s) + "," + exact(m.gas_content_drift) + "," +
+            exact(has_series ? m.mean_k_per_m.back() : not_measured) + "," +
             exact(has_series ? m.sigma_k_per_m.back() : not_measured) + "," + csv_quoted(m.error) + "\n";
   }
   return text;

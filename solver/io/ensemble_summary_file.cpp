@@ -32,6 +32,7 @@ void write_member(h5::File& file, const MemberSummary& m) {
   file.set_attribute(group, "error", m.error);
   file.set_attribute<std::int32_t>(group, "rank", m.rank);
   file.set_attribute<double>(group, "wall_time_s", m.wall_time_s);
+  file.set_attribute<double>(group, "step_wall_time_s", m.step_wall_time_s);
   file.set_attribute<double>(group, "grain_diameter_m", m.grain_diameter_m);
   file.set_attribute<double>(group, "end_time_s", m.end_time_s);
   file.set_attribute<double>(group, "onset_time_s", m.onset_time_s);
@@ -56,6 +57,7 @@ void write_scene(h5::File& file, const SceneSummary& s) {
   file.set_attribute<std::int32_t>(group, "members_with_onset", s.members_with_onset);
   file.set_attribute<double>(group, "gas_content_drift_max", s.gas_content_drift_max);
   file.set_attribute<double>(group, "wall_time_s_total", s.wall_time_s_total);
+  file.set_attribute<double>(group, "step_wall_time_s_total", s.step_wall_time_s_total);
   write_series(file, group + "/time_s", s.time_s, "s", "times every member that ran to its end has, (time)");
   write_spread(file, group + "/mean_k_per_m", s.mean_k_per_m, "<k>");
   write_spread(file, group + "/sigma_k_per_m", s.sigma_k_per_m, "sigma_k");

@@ -27,10 +27,13 @@ struct MemberSummary {
   std::string scene_path;  ///< its scene file, empty for the built-in scene
   std::uint64_t seed = 0;
   MemberStatus status = MemberStatus::incomplete;
-  int exit_code = -1;                       ///< of its last run (RunExit); -1 if it has not ended
-  std::string error;                        ///< why it failed; empty otherwise
-  int rank = -1;                            ///< the rank that ran it last; -1 if none
-  double wall_time_s = not_measured;        ///< of its last run
+  int exit_code = -1;                 ///< of its last run (RunExit); -1 if it has not ended
+  std::string error;                  ///< why it failed; empty otherwise
+  int rank = -1;                      ///< the rank that ran it last; -1 if none
+  double wall_time_s = not_measured;  ///< of its last run
+  /// What its steps took over all its runs, killed ones included: Σ of /stats/phase_wall_time_s
+  /// of its outputs (packing, output and analysis not counted); 0 without output.
+  double step_wall_time_s = 0.0;
   double grain_diameter_m = not_measured;   ///< mean diameter of its grains (root attribute of its output)
   double end_time_s = not_measured;         ///< simulated time reached
   double onset_time_s = not_measured;       ///< onset_time_s (solver/analysis/onset.hpp), NaN if none
@@ -62,6 +65,7 @@ struct SceneSummary {
   int members_with_onset = 0;
   double gas_content_drift_max = not_measured;  ///< the largest member's
   double wall_time_s_total = not_measured;
+  double step_wall_time_s_total = 0.0;  ///< Σ of its members' step_wall_time_s
 };
 
 struct EnsembleSummary {
