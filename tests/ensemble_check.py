@@ -39,6 +39,7 @@ frame_interval_s = 0.002
 """
 BROKEN = TINY.replace("count = 150", "count = 150\npolydispersity = 2.0")  # refused by validation
 UNSTABLE = TINY.replace("end_s = 0.004", "end_s = 0.004\ndt_mode = \"fixed\"\ndt_s = 0.003")  # settling fails
+ANALYSIS_INTERVAL_S = 0.002  # the default [analysis] interval_s of TINY
 # The one dataset whose values differ between two runs of one scene: wall times
 # (docs/output-format.md, /stats/phase_wall_time_s).
 WALL_TIME_DATASETS = {"stats/phase_wall_time_s"}
@@ -143,6 +144,10 @@ def check_bands(directory, scene, members):
                 fail("summary.h5: /scenes/%s/mean_k_per_m_%s is not the %s over %s" % (scene, suffix, suffix, members))
         if list(group.attrs["seeds"]) != [int(m.rsplit("seed", 1)[1]) for m in members]:
             fail("summary.h5: /scenes/%s seeds %s" % (scene, list(group.attrs["seeds"])))
+        # The instants of the default 2 ms analysis cadence, which the members' analysed times
+        # reach at the end of a step, about 0.1 ms later.
+        if not np.array_equal(group["time_s"][()], ANALYSIS_INTERVAL_S * np.arange(k.shape[1])):
+            fail("summary.h5: /scenes/%s/time_s %s are not instants of the cadence" % (scene, group["time_s"][()]))
 
 
 def check_step_wall_time(directory, member, parts):

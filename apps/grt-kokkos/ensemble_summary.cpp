@@ -4,11 +4,13 @@
 #include <cmath>
 #include <filesystem>
 #include <iterator>
+#include <optional>
 
 #include "apps/grt-kokkos/analyze_command.hpp"
 #include "apps/grt-kokkos/csv_text.hpp"
 #include "apps/grt-kokkos/member_files.hpp"
 #include "solver/analysis/onset.hpp"
+#include "solver/io/cadence.hpp"
 #include "solver/io/file_io.hpp"
 #include "solver/io/output_file.hpp"
 
@@ -148,16 +150,17 @@ MemberSummary summarise_member(const EnsembleMember& m, const std::string& direc
   return s;
 }
 
-/// The times in every one of `members`' series (each increasing).
-std::vector<double> common_times(const std::vector<const MemberSummary*>& members) {
-  if (members.empty()) return {};
-  std::vector<double> times = members.front()->time_s;
-  for (const MemberSummary* m : members) {
-    std::vector<double> kept;
-    std::set_intersection(times.begin(), times.end(), m->time_s.begin(), m->time_s.end(), std::back_inserter(kept));
-    times = kept;
-  }
-  return times;
+using InstantRows = std::vector<std::ptrdiff_t>;  // rows_at_instants (solver/io/cadence.hpp)
+
+/// The instants k at which every one of `members` has an analysed frame.
+std::vector<std::size_t> common_instants(const std::vector<InstantRows>& members) {
+  std::vector<std::size_t> instants;
+  if (members.empty()) return instants;
+  const auto has = [](const InstantRows& rows, std::size_t k) { return k < rows.size() && rows[k] >= 0; };
+  for (std::size_t k = 0; k < members.front().size(); ++k)
+    if (std::all_of(members.begin(), members.end(), [&](const InstantRows& m) { return has(m, k); }))
+      instants.push_back(k);
+  return instants;
 }
 
 /// Mean, standard deviation (n − 1), minimum and maximum of the finite `values`; NaN for none.
@@ -181,18 +184,17 @@ void append_spread(SpreadSeries& spread, const std::vector<double>& values) {
   spread.max.push_back(max);
 }
 
-/// The value of `series` at time t, which is one of `m`'s times.
-double at_time(const MemberSummary& m, const std::vector<double>& series, double t) {
-  return series[std::size_t(std::lower_bound(m.time_s.begin(), m.time_s.end(), t) - m.time_s.begin())];
-}
-
-void add_bands(SceneSummary& scene, const std::vector<const MemberSummary*>& ok) {
-  scene.time_s = common_times(ok);
-  for (double t : scene.time_s) {
+/// The spread over `ok` at the instants of the cadence they all have: their analysed times lag
+/// those instants by different amounts, so no time need be in every series.
+void add_bands(SceneSummary& scene, const std::vector<const MemberSummary*>& ok, double interval_s) {
+  std::vector<InstantRows> rows;
+  for (const MemberSummary* m : ok) rows.push_back(rows_at_instants(m->time_s, interval_s));
+  for (std::size_t k : common_instants(rows)) {
+    scene.time_s.push_back(double(k) * interval_s);
     std::vector<double> mean_k, sigma_k;
-    for (const MemberSummary* m : ok) {
-      mean_k.push_back(at_time(*m, m->mean_k_per_m, t));
-      sigma_k.push_back(at_time(*m, m->sigma_k_per_m, t));
+    for (std::size_t i = 0; i < ok.size(); ++i) {
+      mean_k.push_back(ok[i]->mean_k_per_m[std::size_t(rows[i][k])]);
+      sigma_k.push_back(ok[i]->sigma_k_per_m[std::size_t(rows[i][k])]);
     }
     append_spread(scene.mean_k_per_m, mean_k);
     append_spread(scene.sigma_k_per_m, sigma_k);
@@ -215,21 +217,28 @@ void add_scalars(SceneSummary& scene, const std::vector<const MemberSummary*>& o
   scene.gas_content_drift_max = drift.max.front();
 }
 
-/// The scene's grains.diameter_m (the size in a scale series; a member's mean diameter depends on
-/// its seed), or, for a scene that does not parse, NaN.
-double nominal_diameter_m(const EnsembleMember& m) {
+/// The member's scene, or none if it does not parse.
+std::optional<Scene> parsed_scene(const EnsembleMember& m) {
   try {
-    return member_scene(m).grains.diameter_m;
+    return member_scene(m);
   } catch (const SceneError&) {
-    return not_measured;
+    return std::nullopt;
   }
+}
+
+/// The time between the analysed frames of the scene's outputs: its analysis cadence, or, with the
+/// analysis off (the summary analyses the frames then), its frame interval.
+double analysed_interval_s(const Scene& scene) {
+  return scene.analysis.enabled ? scene.analysis.interval_s : scene.output.frame_interval_s;
 }
 
 SceneSummary summarise_scene(const std::vector<MemberSummary>& members, const EnsembleMember& first) {
   SceneSummary scene;
   scene.name = first.scene_name;
   scene.scene_path = first.scene_path;
-  scene.grain_diameter_m = nominal_diameter_m(first);
+  const std::optional<Scene> parsed = parsed_scene(first);
+  // The size in a scale series; a member's mean diameter depends on its seed.
+  if (parsed) scene.grain_diameter_m = parsed->grains.diameter_m;
   std::vector<const MemberSummary*> ok;
   for (const MemberSummary& m : members) {
     if (m.scene_name != scene.name) continue;
@@ -243,7 +252,7 @@ SceneSummary summarise_scene(const std::vector<MemberSummary>& members, const En
     scene.seeds.push_back(m.seed);
     ok.push_back(&m);
   }
-  add_bands(scene, ok);
+  if (parsed) add_bands(scene, ok, analysed_interval_s(*parsed));
   add_scalars(scene, ok);
   return scene;
 }

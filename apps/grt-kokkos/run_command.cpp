@@ -2,7 +2,6 @@
 
 #include <Kokkos_Core.hpp>
 
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -13,6 +12,7 @@
 #include "apps/grt-kokkos/progress.hpp"
 #include "solver/analysis/analysis_field.hpp"
 #include "solver/analysis/frame_analysis.hpp"
+#include "solver/io/cadence.hpp"
 #include "solver/io/checkpoint.hpp"
 #include "solver/io/file_io.hpp"
 #include "solver/io/output_file.hpp"
@@ -29,22 +29,6 @@ namespace {
 
 using Space = Kokkos::DefaultExecutionSpace;
 namespace fs = std::filesystem;
-
-/// Times at multiples of `interval_s`: due() once the run reaches the next multiple after the
-/// last one taken. Restarted runs keep the same instants, as they depend on time only.
-class Cadence {
- public:
-  Cadence(double interval_s, double start_s) : interval_s_(interval_s) { advance_past(start_s); }
-  bool enabled() const { return interval_s_ > 0.0; }
-  bool due(double time_s) const { return enabled() && time_s >= next_s_ * (1.0 - 1e-12); }
-  void advance_past(double time_s) {
-    if (enabled()) next_s_ = interval_s_ * (std::floor(time_s / interval_s_ * (1.0 + 1e-12)) + 1.0);
-  }
-
- private:
-  double interval_s_;
-  double next_s_ = 0.0;
-};
 
 std::string stem_of(const std::string& path) {
   return fs::path(path).stem().string();
