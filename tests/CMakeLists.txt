@@ -87,3 +87,7 @@ add_test(NAME ensemble_sequential COMMAND ${GRT_TEST_PYTHON} ${CMAKE_CURRENT_SOU
                                           $<TARGET_FILE:grt-kokkos> ${CMAKE_CURRENT_BINARY_DIR}/ensemble-sequential)
 set_tests_properties(ensemble_mpi PROPERTIES ENVIRONMENT "${GRT_TEST_ENVIRONMENT}" SKIP_RETURN_CODE 77)
 set_tests_properties(ensemble_sequential PROPERTIES ENVIRONMENT "${GRT_TEST_ENVIRONMENT}")
+
+# scripts/collapse_report.py on a summary with one size off the others' band at known times.
+add_test(NAME collapse_report COMMAND ${GRT_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/collapse_report_check.py
+                                      ${CMAKE_CURRENT_BINARY_DIR}/collapse-report)
