@@ -47,14 +47,16 @@ def mean_line_spectrum(rho):
 
 
 def interface_heights_m(rho, dy_m, threshold):
-    """y(x) of rho (..., ny, nx): per column, skip the dilute top layer to the first node with
+    """y(x) of rho (..., ny, nx): per column, from the row below the lid (the lid row is passed
+    over, as grt::find_column_interface does), skip the dilute top layer to the first node with
     rho >= threshold, go on down to the first node with rho < threshold and interpolate
     linearly between it and the dense node above; no dense node: y = H; dense to the floor: y = 0."""
     rho = np.asarray(rho, dtype=float)
     ny = rho.shape[-2]
     rows = np.arange(ny).reshape((ny, 1))
     dense = rho >= threshold
-    top_of_packing = np.where(dense, rows, -1).max(axis=-2)
+    searched = rows <= max(ny - 2, 0)
+    top_of_packing = np.where(dense & searched, rows, -1).max(axis=-2)
     below_packing = ~dense & (rows < top_of_packing[..., None, :])
     first_dilute = np.where(below_packing, rows, -1).max(axis=-2)
     j = np.clip(first_dilute, 0, ny - 2)

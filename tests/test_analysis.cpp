@@ -132,6 +132,21 @@ TEST(Interface, FirstCrossingFromTheTopWinsOverABubbleBelow) {
   for (double y : grt::find_interface(rho, threshold).height_m) EXPECT_NEAR(y, 12.5 * dy, 1e-15);
 }
 
+TEST(Interface, PassesOverTheLidRow) {
+  // A packing pressed against the lid (t = 0): dense on the lid, just dilute in the row below it
+  // (the lid's layering; 490 um seed 2 of the scale series: 0.37, 0.29), dense down to row 10
+  // and air below. The interface is the packing's bottom, not the lid.
+  const int ny = 30;
+  const double dy = 1e-3;
+  const auto rho = make_field(3, ny, 1e-3, dy, [](int, int j) {
+    return j == ny - 1 ? 0.37 : j == ny - 2 ? 0.29 : j >= 10 ? packed : 0.0;
+  });
+  for (double y : grt::find_interface(rho, threshold).height_m) EXPECT_NEAR(y, 9.5 * dy, 1e-15);
+  // Only the lid row dense: no packing at all.
+  const auto lid_only = make_field(3, ny, 1e-3, dy, [](int, int j) { return j == ny - 1 ? packed : 0.0; });
+  EXPECT_EQ(grt::find_column_interface(lid_only, 1, threshold).kind, ColumnInterfaceKind::no_grains);
+}
+
 TEST(Interface, ColumnsWithoutACrossing) {
   const int ny = 12;
   const double dy = 1e-3, height = (ny - 1) * dy;

@@ -1,12 +1,15 @@
 #include "solver/analysis/interface.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace grt {
 
 ColumnInterface find_column_interface(const AnalysisField& rho, int column, double threshold) {
-  int j = rho.ny - 1;
+  // The lid row is passed over (docs/analysis.md, "Interface y(x)"): a packing pressed against
+  // the lid fills its half control area and can leave the row below it just under the threshold.
+  int j = std::max(rho.ny - 2, 0);
   while (j >= 0 && rho.at(j, column) < threshold) --j;  // the dilute layer above the packing
   if (j < 0) return {rho.height_m(), ColumnInterfaceKind::no_grains};
   while (j > 0 && rho.at(j - 1, column) >= threshold) --j;  // down through the packing
