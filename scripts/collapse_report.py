@@ -19,42 +19,37 @@ import argparse
 import csv
 import sys
 
-import h5py
 import numpy as np
 
-
-class SizeSeries:
-    """One scene: d (m), its seeds that ran to their end, and the mean and standard deviation of
-    d·<k> over them at the times of the report."""
-
-    def __init__(self, name, group):
-        self.name = name
-        self.grain_diameter_m = float(group.attrs["grain_diameter_m"])
-        self.seeds = len(group.attrs["seeds"])
-        self.scene_time_s = group["time_s"][()]
-        self.scene_mean_k = group["mean_k_per_m_mean"][()]
-        self.scene_std_k = np.nan_to_num(group["mean_k_per_m_std"][()])  # one seed: no spread
-
-    def at(self, time_s):
-        rows = np.searchsorted(self.scene_time_s, time_s)
-        self.mean = self.grain_diameter_m * self.scene_mean_k[rows]
-        self.std = self.grain_diameter_m * self.scene_std_k[rows]
+from ensemble_bands import read_scenes
 
 
-def read_sizes(path):
-    """The sizes of the summary with a member that ran to its end, smallest first, and the
-    instants of the analysis cadence that all of them have (/scenes/<name>/time_s)."""
-    with h5py.File(path, "r") as f:
-        if f.attrs.get("format") != "grt-kokkos ensemble summary":
-            raise SystemExit(f"{path}: not a grt-kokkos ensemble summary")
-        sizes = [SizeSeries(str(n), f["scenes"][str(n)]) for n in f.attrs["scene_names"]]
-    sizes = sorted((s for s in sizes if s.scene_time_s.size > 0), key=lambda s: s.grain_diameter_m)
-    if len(sizes) < 2:
+class SizeCurve:
+    """d·<k> of one size at the report's times: its mean and standard deviation over the seeds,
+    and their number."""
+
+    def __init__(self, scene, time_s):
+        rows = np.searchsorted(scene.time_s, time_s)
+        self.grain_diameter_m = scene.grain_diameter_m
+        self.seeds = len(scene.seeds)
+        self.mean = scene.grain_diameter_m * scene.mean_k_per_m[rows]
+        self.std = scene.grain_diameter_m * scene.std_k_per_m[rows]
+
+
+def read_sizes(path, start_s, end_s):
+    """The sizes of the summary with a member that ran to its end, smallest first, at the
+    instants of the analysis cadence that all of them have (/scenes/<name>/time_s) within
+    [start_s, end_s]; and those instants."""
+    scenes = read_scenes(path, "std")
+    if len(scenes) < 2:
         raise SystemExit(f"{path}: fewer than two sizes have a member that ran to its end")
-    time_s = sizes[0].scene_time_s
-    for s in sizes[1:]:
-        time_s = np.intersect1d(time_s, s.scene_time_s)
-    return sizes, time_s
+    time_s = scenes[0].time_s
+    for s in scenes[1:]:
+        time_s = np.intersect1d(time_s, s.time_s)
+    time_s = time_s[(time_s >= start_s) & (time_s <= end_s)]
+    if time_s.size == 0:
+        raise SystemExit(f"no analysed time in [{start_s}, {end_s}] s")
+    return [SizeCurve(s, time_s) for s in scenes], time_s
 
 
 def pooled(sizes):
@@ -121,12 +116,7 @@ def main():
     parser.add_argument("--to", dest="end_s", type=float, default=np.inf, help="last time (s) to judge")
     parser.add_argument("--csv", help="also write the rows to this CSV file")
     args = parser.parse_args()
-    sizes, time_s = read_sizes(args.summary)
-    time_s = time_s[(time_s >= args.start_s) & (time_s <= args.end_s)]
-    if time_s.size == 0:
-        raise SystemExit(f"no analysed time in [{args.start_s}, {args.end_s}] s")
-    for s in sizes:
-        s.at(time_s)
+    sizes, time_s = read_sizes(args.summary, args.start_s, args.end_s)
     rows = report(sizes, time_s)
     print(markdown(rows, time_s))
     if args.csv:

@@ -23,7 +23,8 @@ from grt_plots import PER_MM
 
 
 class SceneBand:
-    """One scene of the summary: d, times, mean <k> and the band's lower and upper edge (1/m)."""
+    """One scene of the summary: d, times, mean <k>, its standard deviation over the seeds (0 for
+    one seed) and the band's lower and upper edge (1/m)."""
 
     def __init__(self, name, group, band):
         self.name = name
@@ -31,9 +32,10 @@ class SceneBand:
         self.seeds = [int(s) for s in group.attrs["seeds"]]
         self.time_s = group["time_s"][()]
         self.mean_k_per_m = group["mean_k_per_m_mean"][()]
+        self.std_k_per_m = np.nan_to_num(group["mean_k_per_m_std"][()])  # one seed: no band
         if band == "std":
-            spread = np.nan_to_num(group["mean_k_per_m_std"][()])  # one seed: no band
-            self.low_k_per_m, self.high_k_per_m = self.mean_k_per_m - spread, self.mean_k_per_m + spread
+            self.low_k_per_m = self.mean_k_per_m - self.std_k_per_m
+            self.high_k_per_m = self.mean_k_per_m + self.std_k_per_m
         else:
             self.low_k_per_m, self.high_k_per_m = group["mean_k_per_m_min"][()], group["mean_k_per_m_max"][()]
 
