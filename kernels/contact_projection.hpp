@@ -15,6 +15,12 @@
 // shrinks, and along a column of overlapping grains the rates add up: a packing landing at
 // 1 m/s rebounded at 6 m/s, kinetic energy that perfectly inelastic contacts cannot give
 // (docs/validation.md §5.4); bounded, an overlap's recovery gives at most that speed.
+// An overlap of at most overlap_slop_m is held instead (g_c⁺ = 0: it may not deepen, and is not
+// pushed out), and of a deeper one only the part beyond the slop is recovered, as Box2D's linear
+// slop and ODE's and Bullet's allowed penetration do. The contacts of a resting pile that the
+// solve's own residual leaves overlapping by a little then ask for no separation speed; in the
+// dry pile each such request, different at every contact and every step, was what kept a solve
+// going (docs/validation.md §5.8).
 //
 // The sweeps update one contact at a time as λ_c ← max(0, λ_c − ω r_c / w_c), w_c = 1/m_i +
 // 1/m_j, which with ω = 1 makes r_c = 0 exactly for that contact (or releases it); ω is a
@@ -94,6 +100,7 @@ struct ProjectionSettings {
   double overlap_recovery = 0.2;  ///< fraction of an existing overlap removed per step, in (0, 1]
   /// the separation rate an overlap's recovery may ask for at most (m/s; infinity: no bound)
   double max_recovery_speed_mps = std::numeric_limits<double>::infinity();
+  double overlap_slop_m = 0.0;          ///< an overlap up to this is held, not recovered (m)
   double residual_tolerance_m = 1e-12;  ///< on the natural residual of a sweep, in gap units (m)
   int max_iterations = 1000;            ///< sweeps (APGD: iterations) at most
   /// An impact: a solve whose residual at max_iterations is still above impact_tolerance_m goes
@@ -152,10 +159,13 @@ struct ProjectionWorkspace {
 struct TargetGap {
   double recovery;            ///< overlap_recovery
   double largest_recovery_m;  ///< max_recovery_speed_mps · Δt
+  double slop_m;              ///< overlap_slop_m
   explicit TargetGap(const ProjectionSettings& s)
-      : recovery(s.overlap_recovery), largest_recovery_m(s.max_recovery_speed_mps * s.dt_s) {}
+      : recovery(s.overlap_recovery), largest_recovery_m(s.max_recovery_speed_mps * s.dt_s), slop_m(s.overlap_slop_m) {}
   KOKKOS_INLINE_FUNCTION double operator()(double gap_m) const {
-    return gap_m >= 0.0 ? gap_m : max_of(recovery * gap_m, -largest_recovery_m);
+    if (gap_m >= 0.0) return gap_m;
+    if (gap_m >= -slop_m) return 0.0;
+    return max_of(recovery * (gap_m + slop_m), -largest_recovery_m);
   }
 };
 

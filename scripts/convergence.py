@@ -39,6 +39,7 @@ REFERENCE = {
     "contacts.tolerance_d": "1e-6",
     "contacts.max_iterations": "1000",
     "pressure.tolerance": "1e-12",
+    "contacts.overlap_slop_d": "0",
 }
 
 # (setting, the values tried); the default of each is among them, "default" marks it. A
@@ -50,6 +51,7 @@ SWEEPS = [
     ("time.dt_max_s", ["4e-4", "2e-4", "1e-4", "5e-5"], "1e-4"),
     ("contacts.tolerance_d", ["1e-3", "1e-4", "1e-5"], "1e-5"),
     ("contacts.max_iterations", ["20", "30", "40", "60", "100"], "30"),
+    ("contacts.overlap_slop_d", ["0", "1e-3", "3e-3"], "1e-3"),
     ("contacts.scheme+contacts.max_iterations+contacts.relaxation",
      ['"apgd",30,1.0', '"gauss_seidel",50,1.0', '"gauss_seidel",40,1.0', '"gauss_seidel",50,1.6'], '"apgd",30,1.0'),
     ("pressure.tolerance", ["1e-3", "1e-5", "1e-8", "1e-11"], "1e-8"),

@@ -217,6 +217,25 @@ TYPED_TEST(ContactProjection, OverlapRecoveryIsBoundedInSpeed) {
   }
 }
 
+TYPED_TEST(ContactProjection, OverlapWithinTheSlopIsHeldAndOnlyTheExcessIsRecovered) {
+  const double slop_m = 1e-3 * d_m;
+  for (const double overlap_m : {0.5 * slop_m, 3.0 * slop_m}) {
+    HostGrains g;
+    g.add(0.5e-3, 0.5 * d_m - overlap_m, d_m, 0.0, -0.01);  // still pressing into the floor
+    for (const auto scheme : all_schemes) {
+      SCOPED_TRACE(int(scheme));
+      auto p = settings(scheme);
+      p.overlap_recovery = 0.25;
+      p.overlap_slop_m = slop_m;
+      const auto s = solve<TypeParam>(g, box(1e-3, 1e-3), p);
+      // Within the slop the grain stops (the overlap neither deepens nor is pushed out); beyond
+      // it, a quarter of the overlap beyond the slop is removed.
+      const double recovered_m = 0.25 * std::max(0.0, overlap_m - slop_m);
+      EXPECT_NEAR(s.vy[0] * dt_s, recovered_m, 1e-12 * slop_m);
+    }
+  }
+}
+
 TYPED_TEST(ContactProjection, ImpactSolveGoesOnPastTheCapToTheImpactTolerance) {
   // A touching column of 40 grains falls onto the floor at 1 m/s: stopping it takes the impulse
   // through all 40 contacts, which 5 iterations of any scheme cannot. Past the cap the solve

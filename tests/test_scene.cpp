@@ -345,6 +345,7 @@ grt::Scene random_scene(std::mt19937_64& rng) {
   s.contacts.overlap_recovery = uniform(0.01, 1.0);
   s.contacts.max_overlap_d = uniform(0.01, 1.0);
   s.contacts.max_recovery_speed_m_s = uniform(1e-4, 1.0);
+  s.contacts.overlap_slop_d = uniform(0, 1);
   s.contacts.impact_tolerance_d = uniform(1e-6, 0.1);
   const grt::PressureMethod methods[] = {grt::PressureMethod::multigrid, grt::PressureMethod::mgcg,
                                          grt::PressureMethod::gauss_seidel, grt::PressureMethod::jacobi};
@@ -400,6 +401,7 @@ void expect_identical(const grt::Scene& a, const grt::Scene& b) {
   EXPECT_EQ(a.contacts.overlap_recovery, b.contacts.overlap_recovery);
   EXPECT_EQ(a.contacts.max_overlap_d, b.contacts.max_overlap_d);
   EXPECT_EQ(a.contacts.max_recovery_speed_m_s, b.contacts.max_recovery_speed_m_s);
+  EXPECT_EQ(a.contacts.overlap_slop_d, b.contacts.overlap_slop_d);
   EXPECT_EQ(a.contacts.impact_tolerance_d, b.contacts.impact_tolerance_d);
   EXPECT_EQ(a.contacts.impact_max_iterations, b.contacts.impact_max_iterations);
   EXPECT_EQ(a.pressure.method, b.pressure.method);
@@ -442,7 +444,7 @@ TEST(Scene, ToTomlWritesEveryKey) {
     EXPECT_NE(text.find(line, at), std::string::npos) << key << " missing in\n" << text;
   }
   // A new key must be added to random_scene and expect_identical above, and to docs/scenes.md.
-  EXPECT_EQ(grt::scene_keys().size(), 49u);
+  EXPECT_EQ(grt::scene_keys().size(), 50u);
 }
 
 TEST(Scene, EqualityNoticesChanges) {

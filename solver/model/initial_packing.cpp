@@ -39,8 +39,10 @@ SimulationPhysics settling_physics(const Scene& scene) {
 Scene settling_scene(const Scene& scene) {
   Scene s = scene;
   s.time.max_displacement_d = scene.packing.max_displacement_d;
-  // The packings measured in docs/validation.md were settled with this limit.
+  // The packings measured in docs/validation.md were settled with this limit and every overlap
+  // recovered.
   s.time.step_limit = StepLimit::fastest_grain;
+  s.contacts.overlap_slop_d = 0.0;
   s.time.growth_max_violation_d = 0.0;
   s.contacts.alert_distance_d = scene.packing.alert_distance_d;
   s.contacts.scheme = ContactScheme::gauss_seidel;

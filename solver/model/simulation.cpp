@@ -52,6 +52,7 @@ ContactStageSettings contact_settings(const Scene& scene, const std::vector<T>& 
   s.projection.scheme = projection_scheme(scene.contacts.scheme);
   s.projection.overlap_recovery = scene.contacts.overlap_recovery;
   s.projection.max_recovery_speed_mps = scene.contacts.max_recovery_speed_m_s;
+  s.projection.overlap_slop_m = scene.contacts.overlap_slop_d * scene.grains.diameter_m;
   s.projection.residual_tolerance_m = scene.contacts.tolerance_d * scene.grains.diameter_m;
   s.projection.max_iterations = int(scene.contacts.max_iterations);
   s.projection.impact_tolerance_m = scene.contacts.impact_tolerance_d * scene.grains.diameter_m;

@@ -104,6 +104,7 @@ struct Scene {
     double alert_distance_d = 0.4;              ///< contacts are pairs with gap below this
     double overlap_recovery = 0.2;              ///< fraction of an overlap removed per step
     double max_recovery_speed_m_s = 0.01;       ///< the separation rate of an overlap's recovery at most
+    double overlap_slop_d = 1e-3;               ///< an overlap up to this is held, not recovered
     double max_overlap_d = 0.2;                 ///< an overlap above this stops the run as failed
   };
   struct Pressure {

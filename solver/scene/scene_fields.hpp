@@ -140,6 +140,7 @@ void for_each_field(Visitor&& visit) {
   GRT_SCENE_FIELD(contacts.alert_distance_d, closed_unit);
   GRT_SCENE_FIELD(contacts.overlap_recovery, up_to_one);
   GRT_SCENE_FIELD(contacts.max_recovery_speed_m_s, positive);
+  GRT_SCENE_FIELD(contacts.overlap_slop_d, closed_unit);
   GRT_SCENE_FIELD(contacts.max_overlap_d, positive);
 
   GRT_SCENE_FIELD(pressure.method);
