@@ -19,8 +19,8 @@
 // pushed out), and of a deeper one only the part beyond the slop is recovered, as Box2D's linear
 // slop and ODE's and Bullet's allowed penetration do. The contacts of a resting pile that the
 // solve's own residual leaves overlapping by a little then ask for no separation speed; in the
-// dry pile each such request, different at every contact and every step, was what kept a solve
-// going (docs/validation.md §5.8).
+// dry pile such requests, different at every contact and every step, kept the solves going, and
+// without them a step takes a fifth fewer iterations there (docs/validation.md §5.8).
 //
 // The sweeps update one contact at a time as λ_c ← max(0, λ_c − ω r_c / w_c), w_c = 1/m_i +
 // 1/m_j, which with ω = 1 makes r_c = 0 exactly for that contact (or releases it); ω is a
