@@ -50,37 +50,60 @@ const grt::PlacedGrains& settled_grains() {
   return packing.grains;
 }
 
-/// make_packing stops at a mean kinetic energy of 0.02 m g d per grain (mm/s of creep): its
-/// packing keeps compacting (measured: median displacement 0.4 d over the next 40 ms). The pile
-/// of these checks rests 0.2 s more under reversed gravity, stopped every 20 steps for the first
-/// 0.16 s, after which it moves less than 2e-3 d in 40 ms.
-const grt::SimulationSnapshot& static_pile() {
-  static const grt::SimulationSnapshot pile = [] {
-    constexpr double rest_s = 0.2, quench_until_s = 0.16;
-    constexpr int steps_between_quenches = 20;
-    grt::Simulation<Space> sim(grt::settling_scene(grt::test::small_scene()), towards_top_wall(false),
-                               settled_grains());
-    while (sim.time_s() < rest_s) {
-      for (int s = 0; s < steps_between_quenches; ++s) sim.advance();
-      if (sim.time_s() < quench_until_s) sim.stop_grains();
-    }
-    return sim.snapshot();
-  }();
-  return pile;
-}
-
-double total_mass_kg(const grt::SimulationSnapshot& s, const grt::Scene& scene) {
-  double m = 0.0;
-  for (const double mi : grt::test::grain_masses_kg(s, scene.grains.density_kg_m3)) m += mi;
-  return m;
-}
-
 double max_displacement_m(const grt::SimulationSnapshot& a, const grt::SimulationSnapshot& b) {
   double largest = 0.0;
   for (std::size_t k = 0; k + 1 < a.position_m.size(); k += 2)
     largest =
         std::max(largest, std::hypot(b.position_m[k] - a.position_m[k], b.position_m[k + 1] - a.position_m[k + 1]));
   return largest;
+}
+
+/// make_packing stops at a mean kinetic energy of 0.02 m g d per grain (mm/s of creep): its
+/// packing keeps compacting, and whether it then rests depends on the placement: with seeds 2-7
+/// most of the 150 grains went on sliding, up to 0.56 d in 40 ms after a 0.2 s rest
+/// (docs/validation.md §5.9). These checks are about a pile at rest, so the fixture makes one:
+/// it rests the packing under reversed gravity with tight contacts and no slop (every overlap
+/// recovered), stopping the grains every 20 steps for `quench_s`, until the next 20 ms without
+/// quenches move no grain by more than 1e-3 d, for at most 1 s. A pile that does not come to rest
+/// fails every check that uses it (PileComesToRest).
+struct RestedPile {
+  grt::SimulationSnapshot snapshot;
+  double last_creep_d = 0.0;  ///< the largest displacement over the last 20 ms without quenches
+};
+
+const RestedPile& rested_pile() {
+  static const RestedPile pile = [] {
+    constexpr double quench_s = 0.04, still_s = 0.02, longest_rest_s = 1.0, at_rest_d = 1e-3;
+    constexpr int steps_between_quenches = 20;
+    std::vector<std::string> resting = tight_contacts;
+    resting.push_back("contacts.overlap_slop_d=0");
+    const grt::Scene scene = grt::test::small_scene(resting);
+    grt::Simulation<Space> sim(scene, towards_top_wall(false), settled_grains());
+    RestedPile rested;
+    for (;;) {
+      const double quench_end_s = sim.time_s() + quench_s;
+      while (sim.time_s() < quench_end_s) {
+        for (int s = 0; s < steps_between_quenches; ++s) sim.advance();
+        sim.stop_grains();
+      }
+      const grt::SimulationSnapshot start = sim.snapshot();
+      while (sim.time_s() < start.time_s + still_s) sim.advance();
+      rested.snapshot = sim.snapshot();
+      rested.last_creep_d = max_displacement_m(start, rested.snapshot) / scene.grains.diameter_m;
+      if (rested.last_creep_d < at_rest_d || sim.time_s() > longest_rest_s) return rested;
+    }
+  }();
+  return pile;
+}
+
+const grt::SimulationSnapshot& static_pile() {
+  return rested_pile().snapshot;
+}
+
+double total_mass_kg(const grt::SimulationSnapshot& s, const grt::Scene& scene) {
+  double m = 0.0;
+  for (const double mi : grt::test::grain_masses_kg(s, scene.grains.density_kg_m3)) m += mi;
+  return m;
 }
 
 struct RestRun {
@@ -117,13 +140,19 @@ void record(const RestRun& run) {
 
 }  // namespace
 
+TEST(StaticPile, PileComesToRest) {
+  // The fixture's own precondition (rested_pile): measured 1.2e-8 to 3.3e-7 d over the last 20 ms
+  // (7 placement seeds, both settlings).
+  record_value("last_creep_d", rested_pile().last_creep_d);
+  EXPECT_LT(rested_pile().last_creep_d, 1e-3);
+}
+
 TEST(StaticPile, RestsWithTheGasOnWithoutOverpressure) {
-  // Grains at rest do not compress the gas: p' stays 0 up to what the residual creep makes. The
-  // first 10 ms let the tight contacts remove the ~7e-9 m overlaps the default contacts left in
-  // the pile (20 % per step), which lifts p' to 1.6e-3 of the weight pressure (5.3 Pa) for a few
-  // steps. Measured over the next 20 ms: |p'| ≤ 1.6e-4 of it, displacement ≤ 1e-4 d. The bounds,
-  // 1e-3 and 1e-2 d, catch a pile that slides (0.4 d in 40 ms from the unrested packing) or a gas
-  // force on grains at rest.
+  // Grains at rest do not compress the gas: p' stays 0 up to what the residual creep makes.
+  // Measured over 20 ms after 10 ms with the gas on, over 7 placement seeds and both the plain
+  // and the over-relaxed settling: |p'| ≤ 8.1e-7 of the weight pressure, displacement ≤ 4.3e-6 d.
+  // The bounds, 1e-3 and 1e-2 d, catch a pile that slides (0.4 d in 40 ms from the unrested
+  // packing) or a gas force on grains at rest.
   const RestRun run = rest_with_gas(tight_contacts, 0.01, 0.02);
   record(run);
   EXPECT_LT(run.max_overpressure_Pa, 1e-3 * run.weight_pressure_Pa);
@@ -133,14 +162,16 @@ TEST(StaticPile, RestsWithTheGasOnWithoutOverpressure) {
 }
 
 TEST(StaticPile, DefaultContactsJitterButStayNearRest) {
-  // The default 30 APGD iterations leave the pile jittering (see tight_contacts): measured over
-  // 40 ms, |p'| up to 9.6e-3 of the weight pressure and displacements up to 6.0e-3 d (40
-  // iterations: 6.6e-3, 4.7e-3 d). Far from motion, which gives p' of the order of the weight
-  // pressure.
+  // The default contacts stop each solve at a residual of 1e-5 d (contacts.tolerance_d), so a
+  // pile at rest creeps: up to 1e-5 d per contact and step, which through the pile's ~7 rows
+  // and 400 steps of 1e-4 s is 0.03 d, with overlaps within the slop (1e-3 d per contact) held,
+  // not recovered. Measured over 40 ms, over 7 placement seeds and both settlings: displacement
+  // 0.0032-0.054 d, |p'| up to 6.8e-3 of the weight pressure (1000 iterations to 1e-9 d: 1e-6 d).
+  // Far from motion, which gives p' of the order of the weight pressure and 0.4 d.
   const RestRun run = rest_with_gas({}, 0.0, 0.04);
   record(run);
   EXPECT_LT(run.max_overpressure_Pa, 2e-2 * run.weight_pressure_Pa);
-  EXPECT_LT(run.max_displacement_d, 1e-2);
+  EXPECT_LT(run.max_displacement_d, 0.1);
   EXPECT_LT(run.worst_gas_content_change, 1e-12);
 }
 
@@ -205,8 +236,9 @@ TEST(StaticPile, TopWallCarriesTheWeight) {
   // average: measured within 1e-4; bound 1e-3.
   EXPECT_LT(load.mean_error, 1e-3);
   // Step by step the pile's momentum jitters: overlap recovery moves grains at r δ / Δt
-  // (0.2 × 1e-8 m / 1e-4 s = 2e-5 m/s), 2 % of g Δt, whatever the contact tolerance (1e-3 and
-  // 1e-6 both give 1.5–1.7 %). Bound 5 %.
+  // (0.2 × 1e-8 m / 1e-4 s = 2e-5 m/s, 2 % of g Δt, on a pile with overlaps of 1e-8 m). The
+  // rested pile has fewer: measured 0.025–0.12 % over 7 placement seeds and both settlings (the
+  // unrested one gave 1.5–1.7 %). Bound 5 %.
   EXPECT_LT(load.worst_step_error, 5e-2);
   // Overlaps: the violations an unconverged solve leaves (≤ 5e-9 m per step) are removed at 20 %
   // per step, so they stay near 2.5e-8 m ≈ 2e-4 d (measured 1e-4 d); bound 1e-3 d, far below
