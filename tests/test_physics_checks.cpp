@@ -27,10 +27,10 @@ namespace {
 using Space = grt::test::SerialSpace;
 constexpr double gravity_mps2 = 9.81;
 
-/// Settings a user would pick for a static pile: the default cap of 50 sweeps leaves a
-/// hyperstatic pile's contacts unconverged (violations ~4e-9 m per step, which overlap recovery
-/// pushes apart the next step), so the grains jitter; 1000 sweeps to 1e-6 bring the violations
-/// to ~1e-11 m.
+/// Settings a user would pick for a static pile: the default contacts stop a solve at a residual
+/// of 1e-5 d (30 APGD iterations at most), and a pile at rest creeps by that much per contact and
+/// step (DefaultContactsJitterButStayNearRest); solves to 1e-9 d, 1000 iterations at most, hold
+/// it to ~1e-6 d in 40 ms.
 const std::vector<std::string> tight_contacts = {"contacts.tolerance_d=1e-9", "contacts.max_iterations=1000"};
 
 /// A measured number in the test report (XML output), to three significant digits.

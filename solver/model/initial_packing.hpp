@@ -36,8 +36,8 @@ using QuenchStart = std::function<void(const Simulation<ExecSpace>& settling)>;
 /// The scene of the settling: its own step and contact alert distance ([packing]), a step that
 /// grows only after converged contact solves, and Gauss–Seidel contacts (25 sweeps over-relaxed
 /// at ω = 1.5, no impact solves past them) whatever the flow's solver. With the flow's larger
-/// steps and capped solves (every solve at 1e5 grains), the paper's packing settles loose and uneven
-/// (docs/validation.md §5.1), and a pile rested so creeps 3× more (StaticPile in
+/// steps and capped solves (every solve at 1e5 grains), the paper's packing settles loose and
+/// uneven (docs/validation.md §5.1), and a pile rested so creeps 3× more (StaticPile in
 /// tests/test_physics_checks.cpp); settled by APGD with impact solves it crept 0.18 d̄ in 40 ms
 /// (docs/validation.md §5.4). The landing is an impact through the whole layer, which the
 /// sweeps stop within ~200 steps and APGD's 40 iterations (without impact solves) only over
