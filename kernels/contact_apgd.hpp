@@ -193,6 +193,7 @@ ProjectionReport project_contacts_apgd(
   const int contact_count = contacts.count, grain_count = int(free_velocity_mps.extent(0));
   apply_impulses<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns, velocity_mps);
   ProjectionReport report;
+  report.products = 0.5;
   report.converged = contact_count == 0;
   if (report.converged || settings.max_iterations < 1) return report;
 
@@ -217,12 +218,14 @@ ProjectionReport project_contacts_apgd(
   for (;;) {
     const detail::ApgdContactPass pass = detail::apgd_contact_pass<ExecSpace>(contacts, it, lipschitz, workspace);
     ++report.iterations;
+    report.products += 0.5;
     report.residual_m = pass.residual_mps * settings.dt_s;
     report.relative_impulse_change = pass.largest_impulse > 0.0 ? pass.largest_change / pass.largest_impulse : 0.0;
     report.converged = report.residual_m <= settings.residual_tolerance_m;
     if (!iterations_left(report, settings)) break;
     const double curvature =
         detail::apgd_grain_pass<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, it, workspace);
+    report.products += 0.5;
     // 1 % above L·‖γ − y‖²_D: round-off in v(y) once the step is tiny must not double L.
     if (curvature > 1.01 * lipschitz * pass.step_norm) {
       lipschitz *= 2.0;
@@ -237,6 +240,7 @@ ProjectionReport project_contacts_apgd(
   detail::copy_rows(impulse_Ns, it.current, contact_count);
   detail::copy_rows(velocity_mps, it.velocity, grain_count);
   report.max_gap_violation_m = detail::max_gap_violation_m<ExecSpace>(contacts, velocity_mps, settings);
+  report.products += 0.5;
   return report;
 }
 

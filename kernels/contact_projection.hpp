@@ -120,6 +120,9 @@ struct ProjectionReport {
   double relative_impulse_change = 0.0;  ///< of the last sweep (a diagnostic)
   double max_gap_violation_m = 0.0;      ///< largest max(0, −(g⁺ + Δt·u)) after the solve
   bool converged = false;                ///< the residual reached the tolerance
+  /// The work of the solve in applications of the Delassus operator: a pass over the contacts
+  /// and a gather over the grains count half each (a sweep of either kind is one).
+  double products = 0.0;
 };
 
 /// Whether a solve goes on after an iteration that left `report`: not once converged or
@@ -378,6 +381,7 @@ SweepChange gauss_seidel_sweep(const ProjectionWorkspace<Mem>& workspace, const 
 /// Enters a sweep's maxima into the report; whether to sweep again.
 inline bool record_sweep(ProjectionReport& report, const SweepChange& change, const ProjectionSettings& settings) {
   ++report.iterations;
+  report.products += 1.0;
   report.residual_m = change.largest_correction_mps * settings.dt_s;
   report.relative_impulse_change = change.relative();
   report.converged = report.residual_m <= settings.residual_tolerance_m;
@@ -493,8 +497,10 @@ ProjectionReport project_contacts(const Contacts<typename ExecSpace::memory_spac
   if (gauss_seidel) {
     detail::colour_order<ExecSpace>(contacts, workspace.colouring, workspace.ordered, impulse_Ns, false);
     apply_impulses<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns, velocity_mps);
+    report.products += 0.5;
   }
   report.max_gap_violation_m = detail::max_gap_violation_m<ExecSpace>(contacts, velocity_mps, settings);
+  report.products += 1.0;  // the first gather and the violation's pass
   return report;
 }
 
