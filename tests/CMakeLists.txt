@@ -19,7 +19,7 @@ function(grt_add_test name)
 endfunction()
 
 grt_add_test(test_harness test_harness.cpp test_reductions.cpp test_progress.cpp)
-grt_add_test(test_solver test_grain_placement.cpp test_simulation.cpp)
+grt_add_test(test_solver test_grain_placement.cpp test_simulation.cpp test_contact_problem.cpp)
 grt_add_test(test_kernels test_cell_binning.cpp test_node_grid.cpp test_closing_speed.cpp)
 grt_add_test(test_analysis test_analysis.cpp test_cadence.cpp test_onset.cpp)
 grt_add_test(test_ensemble test_ensemble.cpp)

@@ -29,6 +29,11 @@ void add_run_options(CLI::App& run, grt::RunOptions& o) {
   run.add_option("--packing", o.packing_path, "Start from this saved packing instead of settling one")
       ->check(CLI::ExistingFile);
   run.add_option("--save-packing", o.save_packing_path, "Save the settled packing to this file");
+  run.add_option("--contact-problems", o.contact_problem_steps,
+                 "Write the contact problem of these steps (e.g. 1200,1500) to <output>-contact-problems.h5")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber)
+      ->type_name("STEP,...");
   run.add_flag("--force", o.force, "Overwrite existing output, checkpoint and packing files");
   run.get_option("--restart")->excludes(run.get_option("scene"))->excludes(run.get_option("--packing"));
 }

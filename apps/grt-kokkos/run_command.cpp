@@ -50,6 +50,11 @@ std::string packing_path_for(const std::string& output_path) {
   return (fs::path(output_path).parent_path() / (stem_of(output_path) + "-packing.ckpt")).string();
 }
 
+/// Where --contact-problems writes: beside the output.
+std::string contact_problem_path_for(const std::string& output_path) {
+  return (fs::path(output_path).parent_path() / (stem_of(output_path) + "-contact-problems.h5")).string();
+}
+
 /// The scene as far as the packing depends on it: the settling's own (settling_scene: the flow's
 /// step and contact solver do not matter), with the keys that settling does not read (the gas,
 /// the pressure solver, output, analysis, the end time) set to their defaults.
@@ -147,12 +152,15 @@ OutputGrid output_grid(const NodeGrid& g) {
 /// Everything of one run after its scene and start state are known.
 class Run {
  public:
-  Run(const Scene& scene, std::unique_ptr<Simulation<Space>> simulation, const std::string& output_path, bool force)
+  Run(const Scene& scene, std::unique_ptr<Simulation<Space>> simulation, const std::string& output_path, bool force,
+      const std::vector<long>& contact_problem_steps)
       : scene_(scene),
         sim_(std::move(simulation)),
         sampler_(scene),
         output_path_(output_path),
         checkpoint_path_(checkpoint_path_for(output_path)),
+        contact_problem_path_(contact_problem_path_for(output_path)),
+        contact_problem_steps_(contact_problem_steps),
         frames_(scene.output.frame_interval_s, sim_->time_s()),
         checkpoints_(scene.output.checkpoint_interval_s, sim_->time_s()),
         analysis_cadence_(scene.analysis.enabled ? scene.analysis.interval_s : 0.0, sim_->time_s()) {
@@ -164,6 +172,7 @@ class Run {
     for (const auto& p : sim_->timer().phases()) setup.phase_names.push_back(p.name);
     setup.force = force;
     output_ = std::make_unique<OutputFile>(output_path, setup);
+    sim_->capture_contact_problems(contact_problem_steps);
     if (scene.analysis.enabled) {
       analyzer_.emplace(sampler_.grid().nx, sampler_.grid().dx_m, scene.analysis.interface_threshold);
       output_->start_analysis(analyzer_->k_per_m(), analyzer_->interface_threshold());
@@ -216,6 +225,7 @@ class Run {
     if (const auto* gas = sim_->gas()) stats.gas_content_Pa_m2 = gas->gas_content();
     stats.phase_wall_time_s = step_phase_seconds();
     output_->append_step_stats(stats);
+    if (const auto& problem = sim_->contact_problem()) write_contact_problem_now(*problem);
     if (frames_.due(r.time_s)) write_frame();
     if (analysis_cadence_.due(r.time_s)) analyze();
     if (checkpoints_.due(r.time_s)) write_checkpoint_now();
@@ -263,6 +273,13 @@ class Run {
     checkpoints_.advance_past(sim_->time_s());
   }
 
+  void write_contact_problem_now(const ContactProblem& problem) {
+    io_.time("output", [&] { write_contact_problem(contact_problem_path_, problem, problems_written_ == 0); });
+    ++problems_written_;
+    std::fprintf(stderr, "contact problem of step %ld (%zu contacts) written to %s\n", long(problem.step),
+                 problem.contact_count(), contact_problem_path_.c_str());
+  }
+
   void finish_outputs() {
     if (last_frame_step_ != sim_->step()) write_frame();  // the end state, unless the cadence just wrote it
     write_checkpoint_now();
@@ -288,12 +305,18 @@ class Run {
     std::fprintf(stderr, "time per phase:\n%s%s", sim_->timer().report().c_str(), io_.report().c_str());
     std::fprintf(stderr, "output: %s (+ %s), checkpoint: %s\n", output_path_.c_str(), output_->xdmf_path().c_str(),
                  checkpoint_path_.c_str());
+    if (problems_written_ < contact_problem_steps_.size())
+      std::fprintf(stderr,
+                   "contact problems: %zu of the %zu steps asked for were taken (the others are not steps %ld..%ld)\n",
+                   problems_written_, contact_problem_steps_.size(), first_step_ + 1, sim_->step());
   }
 
   Scene scene_;
   std::unique_ptr<Simulation<Space>> sim_;
   FrameSampler<Space> sampler_;
-  std::string output_path_, checkpoint_path_;
+  std::string output_path_, checkpoint_path_, contact_problem_path_;
+  std::vector<long> contact_problem_steps_;
+  std::size_t problems_written_ = 0;
   Cadence frames_, checkpoints_, analysis_cadence_;
   std::unique_ptr<OutputFile> output_;
   std::optional<FrameAnalyzer> analyzer_;
@@ -344,6 +367,7 @@ void check_paths(const RunOptions& options, const Scene& scene, const std::strin
   check_can_create(output_path, options.force);
   check_can_create(xdmf_path_for(output_path), options.force);
   check_can_create(checkpoint_path_for(output_path), options.force);
+  if (!options.contact_problem_steps.empty()) check_can_create(contact_problem_path_for(output_path), options.force);
   if (packing_path.empty()) return;
   check_can_create(packing_path, options.force || saved_packing_of(packing_path, scene).has_value());
 }
@@ -378,7 +402,7 @@ RunOutcome run_with_outcome(const RunOptions& options) {
     } else {
       simulation = std::make_unique<Simulation<Space>>(scene, physics, packing_for(options, scene, packing_path));
     }
-    Run run(scene, std::move(simulation), output_path, options.force);
+    Run run(scene, std::move(simulation), output_path, options.force, options.contact_problem_steps);
     return run.execute();
   } catch (const SceneError& error) {
     return refused(run_bad_input, error.what());

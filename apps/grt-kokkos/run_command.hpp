@@ -15,7 +15,9 @@ struct RunOptions {
   std::string restart_path;            ///< continue from this checkpoint
   std::string packing_path;            ///< use this saved packing instead of settling one
   std::string save_packing_path;       ///< save the settled packing here
-  bool force = false;                  ///< overwrite existing output and checkpoint files
+  /// steps whose contact problem goes to <output>-contact-problems.h5 (contact_problem_file.hpp)
+  std::vector<long> contact_problem_steps;
+  bool force = false;  ///< overwrite existing output and checkpoint files
 };
 
 /// Exit codes of run_command.

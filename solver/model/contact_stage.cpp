@@ -6,6 +6,7 @@
 
 #include "kernels/execution_spaces.hpp"
 #include "kernels/reductions.hpp"
+#include "solver/model/contact_problem.hpp"
 
 namespace grt {
 
@@ -65,12 +66,16 @@ void ContactStage<ExecSpace>::detect(const Grains<Mem>& grains) {
 template <class ExecSpace>
 ProjectionReport ContactStage<ExecSpace>::project(const Grains<Mem>& grains,
                                                   const typename Grains<Mem>::Vector& free_velocity_mps, double dt_s,
-                                                  std::int64_t step) {
+                                                  std::int64_t step, ContactProblem* problem) {
   ProjectionSettings projection = settings_.projection;
   projection.dt_s = dt_s;
   projection.colour_order_seed = step;
+  if (problem)
+    *problem = contact_problem_of<ExecSpace>(current_, grains, free_velocity_mps,
+                                             {impulse_, workspace_.sweeps.start_colour}, projection);
   const ProjectionReport report = solve_contacts<ExecSpace>(current_, grains.inv_mass_per_kg, free_velocity_mps,
                                                             impulse_, grains.velocity_mps, projection, workspace_);
+  if (problem) record_solution<ExecSpace>(*problem, impulse_, grains.velocity_mps, report);
   previous_coloured_ = projection.scheme == ProjectionScheme::coloured_gauss_seidel;
   return report;
 }

@@ -12,6 +12,7 @@
 #include "kernels/contact_detection.hpp"
 #include "kernels/contact_solver.hpp"
 #include "kernels/grains.hpp"
+#include "solver/io/contact_problem_file.hpp"
 
 namespace grt {
 
@@ -50,8 +51,9 @@ class ContactStage {
   /// Solves the contact impulses for free velocities `free_velocity_mps` over `dt_s`, writing
   /// the corrected velocities into grains.velocity_mps; `step` (the simulation's step number)
   /// seeds the order of the colours in the sweeps (ProjectionSettings::colour_order_seed).
+  /// With `problem`, the solve's problem and solution are copied there (solver/model/contact_problem.hpp).
   ProjectionReport project(const Grains<Mem>& grains, const typename Grains<Mem>::Vector& free_velocity_mps,
-                           double dt_s, std::int64_t step);
+                           double dt_s, std::int64_t step, ContactProblem* problem = nullptr);
 
   /// Largest overlap −gap over the contacts found by the last detect() (m; 0 if none).
   double max_overlap_m() const;

@@ -276,7 +276,12 @@ StepReport Simulation<ExecSpace>::advance() {
     free_velocity<ExecSpace>(grains_.velocity_mps, gas_acceleration_, physics_.gravity_x_mps2, physics_.gravity_y_mps2,
                              dt, free_velocity_);
   });
-  timer_.time("contact sweeps", [&] { report.contacts = contacts_.project(grains_, free_velocity_, dt, report.step); });
+  contact_problem_.reset();
+  const bool capture = std::find(capture_steps_.begin(), capture_steps_.end(), report.step) != capture_steps_.end();
+  ContactProblem* problem = capture ? &contact_problem_.emplace() : nullptr;
+  timer_.time("contact sweeps",
+              [&] { report.contacts = contacts_.project(grains_, free_velocity_, dt, report.step, problem); });
+  if (problem) describe_contact_problem(*problem, report.step);
   timer_.time("integration", [&] { advance_positions<ExecSpace>(grains_.position_m, grains_.velocity_mps, dt); });
   if (dt_control_.uses_closing_speed())
     timer_.time("bins+contacts", [&] {
@@ -301,6 +306,17 @@ StepReport Simulation<ExecSpace>::advance() {
   report.next_dt_s = next_dt_s_;
   check_step_collapse(report, next.held_at_dt_min_by);
   return report;
+}
+
+template <class ExecSpace>
+void Simulation<ExecSpace>::describe_contact_problem(ContactProblem& problem, long step) const {
+  problem.step = step;
+  problem.time_s = time_s_;
+  problem.mean_diameter_m = scene_.grains.diameter_m;
+  problem.width_m = scene_.cell.width_m;
+  problem.height_m = scene_.cell.height_m;
+  const std::vector<int> numbers = to_host_rows<int>(grain_number_);
+  problem.grain_number.assign(numbers.begin(), numbers.end());
 }
 
 template <class ExecSpace>

@@ -124,6 +124,11 @@ class Simulation {
   double kinetic_energy_J() const;
 
   SimulationSnapshot snapshot() const;
+  /// The steps whose contact problem advance() copies out (contact_problem()), e.g. for
+  /// grt-bench-contacts --problem; by step number, as StepReport::step counts them.
+  void capture_contact_problems(std::vector<long> steps) { capture_steps_ = std::move(steps); }
+  /// The contact problem of the last step taken, if it was one of those; empty otherwise.
+  const std::optional<ContactProblem>& contact_problem() const { return contact_problem_; }
   /// Sets all grain velocities to zero (the packing at rest before the cell is turned).
   void stop_grains();
 
@@ -135,6 +140,8 @@ class Simulation {
   void restore_gas(const SimulationSnapshot& snapshot);
   /// Renumbers the slots in the order of the grains' cells, the warm-start contacts with them.
   void sort_grains();
+  /// The step, time, scene sizes and grain numbers of a captured contact problem.
+  void describe_contact_problem(ContactProblem& problem, long step) const;
 
   Scene scene_;
   SimulationPhysics physics_;
@@ -152,6 +159,8 @@ class Simulation {
   /// The fastest grain's speed now: at the start of the next step, as the step control compares
   /// it with the speed after (derived from the velocities, so not part of a snapshot either).
   double max_speed_mps_ = 0.0;
+  std::vector<long> capture_steps_;
+  std::optional<ContactProblem> contact_problem_;
 };
 
 }  // namespace grt
