@@ -1,7 +1,7 @@
 find_package(benchmark REQUIRED)
 
 # The Kokkos-initialising main with the triad reference; every benchmark binary links it.
-add_library(grt_bench_main STATIC bench_main.cpp bandwidth.cpp)
+add_library(grt_bench_main STATIC bench_main.cpp bandwidth.cpp bench_options.cpp)
 target_link_libraries(grt_bench_main PUBLIC grt_model grt_app_host benchmark::benchmark)
 target_include_directories(grt_bench_main PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 
@@ -13,6 +13,7 @@ endfunction()
 
 grt_add_benchmark(grt-bench-kernels bench_triad.cpp bench_reductions.cpp)
 grt_add_benchmark(grt-bench-smoothing bench_smoothing.cpp)
-grt_add_benchmark(grt-bench-contacts bench_cell_binning.cpp bench_contacts.cpp dense_packing.cpp)
+grt_add_benchmark(grt-bench-contacts bench_cell_binning.cpp bench_contacts.cpp bench_contact_problems.cpp contact_problems.cpp
+                  dense_packing.cpp)
 grt_add_benchmark(grt-bench-pressure bench_pressure.cpp)
 grt_add_benchmark(grt-bench-simulation bench_simulation.cpp launch_counter.cpp)

@@ -6,15 +6,23 @@
 #include <Kokkos_Core.hpp>
 
 #include <cstdio>
+#include <exception>
 #include <string>
 
 #include "apps/grt-kokkos/runtime.hpp"
 #include "bandwidth.hpp"
+#include "bench_options.hpp"
 #include "solver/model/device_info.hpp"
 
 int main(int argc, char* argv[]) {
   grt::ensure_openmp_thread_binding(argc, argv);
   Kokkos::ScopeGuard kokkos(argc, argv);
+  try {
+    grt::bench::take_bench_options(argc, argv);
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "error: %s\n", error.what());
+    return 2;
+  }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
 
