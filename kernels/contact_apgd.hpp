@@ -25,6 +25,14 @@
 // cost a rejected pass every ~7 iterations for nothing: in the paper flow (1e5 grains, 40
 // iterations) the median residual was 1.49e-4 d̄ with the shrinking, 1.22e-4 d̄ without.
 //
+// Warm start: the previous step's impulses, scaled first by the exact minimiser of f along them,
+// α = −bᵀλ/λᵀAλ clipped to [0, 1] (scale_warm_start; one pass over the contacts and one over the
+// grains). In a pile that bounces, the last step's impulses push on contacts that now open:
+// bᵀλ > 0, f(λ) > f(0), and the unscaled start cost more than none. On the first step of the dry
+// paper pile restarted at t = 0.3 s, 196 iterations to the impact tolerance from the previous
+// impulses, 21 from zero; over the whole dry paper flow the scaling takes a fifth of the
+// iterations off (docs/performance.md). In a pile at rest α ≈ 1 and the start is kept.
+//
 // Convergence: the natural residual of γ_k in gap units, Δt·max_c |min(λ_c w_c, r_c)|, as the
 // sweeps measure it (with ω = 1); the solve stops as the sweeps do (iterations_left, impacts
 // included), returning γ_k with v(γ_k) (APGD is not monotone: the last iterate, not the best).
@@ -164,6 +172,44 @@ void apgd_target_rates(const Contacts<Mem>& contacts, const ProjectionSettings& 
       KOKKOS_LAMBDA(const int c) { rate(c) = target_gap(gap(c)) * inv_dt; });
 }
 
+/// The warm start λ scaled by the exact minimiser of f along it, α = −bᵀλ / λᵀAλ clipped to
+/// [0, 1] (bᵀλ over the contacts, λᵀAλ = Σ_g m_g |v_g(λ) − v*_g|² over the grains), with v(αλ) =
+/// v* + α (v(λ) − v*), which is affine in α and needs no gather. Returns α.
+template <class ExecSpace, class Mem>
+double scale_warm_start(const Contacts<Mem>& contacts, const typename Grains<Mem>::Scalar& inv_mass,
+                        const typename Grains<Mem>::Vector& free_velocity, const ImpulseView<Mem>& impulse,
+                        const typename Grains<Mem>::Vector& velocity, ApgdWorkspace<Mem>& workspace) {
+  const auto k = contacts;
+  const auto rate = workspace.target_rate_mps;
+  const double push = deterministic_fold<ExecSpace>(
+      "grt::project_contacts::apgd_warm_start_push", std::size_t(contacts.count),
+      KOKKOS_LAMBDA(const std::size_t c, double& acc) {
+        acc += impulse(c) * (rate(c) + normal_velocity_mps(k, free_velocity, int(c)));
+      },
+      workspace.grain_blocks);
+  const double curvature = deterministic_fold<ExecSpace>(
+      "grt::project_contacts::apgd_warm_start_curvature", free_velocity.extent(0),
+      KOKKOS_LAMBDA(const std::size_t g, double& acc) {
+        const double dx = double(velocity(g, 0)) - double(free_velocity(g, 0));
+        const double dy = double(velocity(g, 1)) - double(free_velocity(g, 1));
+        acc += (dx * dx + dy * dy) / double(inv_mass(g));
+      },
+      workspace.grain_blocks);
+  if (!(curvature > 0.0) || push <= -curvature) return 1.0;  // no impulses, or the minimiser is at α ≥ 1
+  const double alpha = push >= 0.0 ? 0.0 : -push / curvature;
+  Kokkos::parallel_for(
+      "grt::project_contacts::apgd_warm_start_scale", Kokkos::RangePolicy<ExecSpace>(0, contacts.count),
+      KOKKOS_LAMBDA(const int c) { impulse(c) *= alpha; });
+  Kokkos::parallel_for(
+      "grt::project_contacts::apgd_warm_start_velocity", Kokkos::RangePolicy<ExecSpace>(0, free_velocity.extent(0)),
+      KOKKOS_LAMBDA(const int g) {
+        for (int d = 0; d < 2; ++d)
+          velocity(g, d) =
+              Real(double(free_velocity(g, d)) + alpha * (double(velocity(g, d)) - double(free_velocity(g, d))));
+      });
+  return alpha;
+}
+
 /// Copies the first n rows of `from` into `to` unless they are the same View.
 template <class View>
 void copy_rows(const View& to, const View& from, int n) {
@@ -204,6 +250,9 @@ ProjectionReport project_contacts_apgd(
   detail::reserve_entries(workspace.residual_rate_mps, contact_count, "apgd_residual_rate");
   detail::reserve_entries(workspace.previous_residual_rate_mps, contact_count, "apgd_previous_residual_rate");
   detail::apgd_target_rates<ExecSpace>(contacts, settings, workspace);
+  detail::scale_warm_start<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns, velocity_mps,
+                                      workspace);
+  report.products += 1.0;
   detail::copy_rows(workspace.previous, impulse_Ns, contact_count);  // γ_{−1} = γ_0: no momentum yet
   detail::copy_rows(workspace.previous_velocity, velocity_mps, grain_count);
   detail::ApgdIterates<Mem> it{workspace.previous,
