@@ -1,7 +1,8 @@
 // Contact detection, colouring, warm start and the projection sweeps.
 //
 // Detection, colouring and warm start run on a random dense packing (area fraction ~0.8, alert
-// distance 0.1 d) at 1e4, 1e5 and 1e6 grains. The sweeps solve one time step (Δt = 2e-5 s) of
+// distance 0.1 d) at 1e4 and 1e5 grains (and 1e6 with GRT_BENCH_LONG=1: cold_arguments and
+// warm_arguments say which sweeps are long). The sweeps solve one time step (Δt = 2e-5 s) of
 // a packing at rest against the top wall under gravity towards it, for every scheme to a natural
 // residual (times Δt) of 1e-3 ... 1e-6 mean diameters (at most 20000 sweeps): from zero impulses
 // (BM_ContactSweeps), the step after, warm-started (BM_ContactSweepsWarmStarted), and the same
@@ -20,6 +21,7 @@
 #include <cmath>
 
 #include "bandwidth.hpp"
+#include "bench_options.hpp"
 #include "dense_packing.hpp"
 #include "kernels/cell_binning.hpp"
 #include "kernels/contact_colouring.hpp"
@@ -280,27 +282,39 @@ void BM_ContactSweepsFalling(benchmark::State& state) {
   run_sweeps(state, p);
 }
 
-/// {variant, tolerance exponent, grains}: every tolerance at 1e4 and 1e5 grains, 1e-3 and 1e-4
-/// at 1e6 (tighter solves take minutes there on two cores).
+/// {variant, tolerance exponent, grains}: every tolerance at 1e4 grains, 1e-3 and 1e-4 at 1e5
+/// for Gauss–Seidel and APGD; with GRT_BENCH_LONG=1 every tolerance at 1e5 as well, and 1e-3 and
+/// 1e-4 at 1e6 (tighter solves take minutes there on two cores).
 void cold_arguments(benchmark::internal::Benchmark* b) {
+  const bool all = grt::bench::long_benchmarks();
   for (long grains : {10000L, 100000L, 1000000L})
     for (int exponent : {3, 4, 5, 6})
-      for (int variant : {0, 1, 2, 3, 4, 5})
-        if (grains < 1000000L || exponent <= 4) b->Args({variant, exponent, grains});
+      for (int variant : {0, 1, 2, 3, 4, 5}) {
+        const bool quick = grains == 10000L || (grains == 100000L && exponent <= 4 && (variant == 2 || variant == 5));
+        const bool slow_ok = grains < 1000000L || exponent <= 4;
+        if (all ? slow_ok : quick) b->Args({variant, exponent, grains});
+      }
 }
 
 /// The second step is a fully closed packing, where the sweeps need thousands of iterations:
-/// 1e4 grains only.
+/// 1e4 grains only, to 1e-4 d̄ (every tolerance with GRT_BENCH_LONG=1).
 void warm_arguments(benchmark::internal::Benchmark* b) {
   for (int exponent : {3, 4, 5, 6})
-    for (int variant : {0, 1, 2, 3, 4, 5}) b->Args({variant, exponent, 10000L});
+    for (int variant : {0, 1, 2, 3, 4, 5})
+      if (exponent <= 4 || grt::bench::long_benchmarks()) b->Args({variant, exponent, 10000L});
+}
+
+/// 1e4 and 1e5 grains; 1e6 as well with GRT_BENCH_LONG=1.
+void grain_counts(benchmark::internal::Benchmark* b) {
+  for (long grains : {10000L, 100000L, 1000000L})
+    if (grains < 1000000L || grt::bench::long_benchmarks()) b->Arg(grains);
 }
 
 }  // namespace
 
-BENCHMARK(BM_DetectContacts)->Arg(10000)->Arg(100000)->Arg(1000000)->UseManualTime()->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_ColourContacts)->Arg(10000)->Arg(100000)->Arg(1000000)->UseManualTime()->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_WarmStartImpulses)->Arg(10000)->Arg(100000)->Arg(1000000)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DetectContacts)->Apply(grain_counts)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ColourContacts)->Apply(grain_counts)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WarmStartImpulses)->Apply(grain_counts)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ContactSweeps)->Apply(cold_arguments)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ContactSweepsFalling)
     ->Apply(cold_arguments)

@@ -1,6 +1,7 @@
 #include "bench_options.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 #include <vector>
@@ -27,6 +28,11 @@ int match(const BenchOption& option, int k, int argc, char** argv, std::string& 
 }
 
 }  // namespace
+
+bool long_benchmarks() {
+  const char* value = std::getenv("GRT_BENCH_LONG");
+  return value != nullptr && std::strcmp(value, "1") == 0;
+}
 
 bool add_bench_option(BenchOption option) {
   registered_options().push_back(std::move(option));

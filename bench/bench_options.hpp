@@ -19,6 +19,12 @@ struct BenchOption {
 /// `const bool registered = add_bench_option({...});` at namespace scope.
 bool add_bench_option(BenchOption option);
 
+/// Whether the environment asks for the long cases too (GRT_BENCH_LONG=1): without it every
+/// benchmark binary, run with no arguments, finishes within about two minutes on two cores.
+/// Read from the environment, not the command line, so that benchmarks registered at static
+/// initialisation can see it.
+bool long_benchmarks();
+
 /// Applies and removes every registered option in argv; prints their help (before Google
 /// Benchmark's) when argv has --help. Throws std::invalid_argument for an option without value.
 void take_bench_options(int& argc, char** argv);

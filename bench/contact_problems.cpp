@@ -1,5 +1,6 @@
 #include "contact_problems.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -130,7 +131,7 @@ void keep(const std::string& path, const ContactProblem& problem) {
 const std::vector<SchemeChoice>& benchmark_schemes() {
   static const std::vector<SchemeChoice> schemes = {
       {"apgd", ProjectionScheme::apgd, 1.0},
-      {"gauss_seidel", ProjectionScheme::coloured_gauss_seidel, 1.0},
+      {"gauss_seidel", ProjectionScheme::coloured_gauss_seidel, 1.0, 20000},
   };
   return schemes;
 }
@@ -140,8 +141,8 @@ ProjectionSettings solve_settings(const ContactProblem& problem, const SchemeCho
   ProjectionSettings s = settings_of(problem);
   s.scheme = choice.scheme;
   s.residual_tolerance_m = tolerance_d * problem.mean_diameter_m;
-  s.max_iterations = max_iterations;
-  s.impact_max_iterations = max_iterations;
+  s.max_iterations = std::min(max_iterations, choice.max_iterations);
+  s.impact_max_iterations = s.max_iterations;
   s.jacobi_relaxation = choice.relaxation;
   s.gauss_seidel_relaxation = choice.relaxation;
   return s;

@@ -20,13 +20,16 @@ struct SchemeChoice {
   std::string name;  ///< in benchmark names: "apgd", "gauss_seidel", ...
   ProjectionScheme scheme;
   double relaxation = 1.0;  ///< ω of the sweeps
+  /// Iterations a benchmark solve may take at most (the sweeps need ~R² on a pile R rows deep:
+  /// uncapped, the deep piles would take hours).
+  int max_iterations = 2000000;
 };
 
 /// Every scheme a contact problem is solved with.
 const std::vector<SchemeChoice>& benchmark_schemes();
 
 /// The settings of `problem` with `choice`'s scheme, to a natural residual of tolerance_d mean
-/// diameters, with no cap short of max_iterations and no impact rule.
+/// diameters, with no cap short of max_iterations (or the scheme's own) and no impact rule.
 ProjectionSettings solve_settings(const ContactProblem& problem, const SchemeChoice& choice, double tolerance_d,
                                   int max_iterations);
 
