@@ -14,13 +14,13 @@
 // it. Without that bound the separation rate r |g_c| / Δt a contact asks for grows as the step
 // shrinks, and along a column of overlapping grains the rates add up: a packing landing at
 // 1 m/s rebounded at 6 m/s, kinetic energy that perfectly inelastic contacts cannot give
-// (docs/validation.md §5.4); bounded, an overlap's recovery gives at most that speed.
+// (docs/performance.md); bounded, an overlap's recovery gives at most that speed.
 // An overlap of at most overlap_slop_m is held instead (g_c⁺ = 0: it may not deepen, and is not
 // pushed out), and of a deeper one only the part beyond the slop is recovered, as Box2D's linear
 // slop and ODE's and Bullet's allowed penetration do. The contacts of a resting pile that the
 // solve's own residual leaves overlapping by a little then ask for no separation speed; in the
 // dry pile such requests, different at every contact and every step, kept the solves going, and
-// without them a step takes a fifth fewer iterations there (docs/validation.md §5.8).
+// without them a step takes a fifth fewer iterations there (docs/performance.md).
 //
 // The sweeps update one contact at a time as λ_c ← max(0, λ_c − ω r_c / w_c), w_c = 1/m_i +
 // 1/m_j, which with ω = 1 makes r_c = 0 exactly for that contact (or releases it); ω is a

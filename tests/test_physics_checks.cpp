@@ -61,7 +61,7 @@ double max_displacement_m(const grt::SimulationSnapshot& a, const grt::Simulatio
 /// make_packing stops at a mean kinetic energy of 0.02 m g d per grain (mm/s of creep): its
 /// packing keeps compacting, and whether it then rests depends on the placement: with seeds 2-7
 /// most of the 150 grains went on sliding, up to 0.56 d in 40 ms after a 0.2 s rest
-/// (docs/validation.md §5.9). These checks are about a pile at rest, so the fixture makes one:
+/// (docs/validation.md §1). These checks are about a pile at rest, so the fixture makes one:
 /// it rests the packing under reversed gravity with tight contacts and no slop (every overlap
 /// recovered), stopping the grains every 20 steps for `quench_s`, until the next 20 ms without
 /// quenches move no grain by more than 1e-3 d, for at most 1 s. A pile that does not come to rest

@@ -15,7 +15,7 @@ namespace {
 constexpr int energy_check_interval = 20;  ///< steps between kinetic energy checks
 /// Over-relaxed Gauss–Seidel (projected SOR) per settling step: 25 sweeps at ω = 1.5 settle the
 /// paper's 1e5 grains in 0.53 of the time that 50 at ω = 1 took, into the same packing
-/// (thickness −0.15 %, the same φ and ⟨|ψ₆|⟩; docs/validation.md §5.9).
+/// (thickness −0.15 %, the same φ and ⟨|ψ₆|⟩; docs/performance.md).
 constexpr int settling_sweeps = 25;
 constexpr double settling_relaxation = 1.5;
 
@@ -52,7 +52,7 @@ Scene settling_scene(const Scene& scene) {
   s.contacts.scheme = ContactScheme::gauss_seidel;
   s.contacts.max_iterations = settling_sweeps;
   // No solves past the cap (contacts.impact_tolerance_d): the settling is one long impact, the
-  // lattice compacting against the wall, and they made it 2× slower (docs/validation.md §5.4).
+  // lattice compacting against the wall, and they made it 2× slower (docs/performance.md).
   s.contacts.impact_max_iterations = settling_sweeps;
   s.contacts.relaxation = settling_relaxation;
   return s;

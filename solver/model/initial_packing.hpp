@@ -37,9 +37,9 @@ using QuenchStart = std::function<void(const Simulation<ExecSpace>& settling)>;
 /// grows only after converged contact solves, and Gauss–Seidel contacts (25 sweeps over-relaxed
 /// at ω = 1.5, no impact solves past them) whatever the flow's solver. With the flow's larger
 /// steps and capped solves (every solve at 1e5 grains), the paper's packing settles loose and
-/// uneven (docs/validation.md §5.1), and a pile rested so creeps 3× more (StaticPile in
+/// uneven (docs/performance.md), and a pile rested so creeps 3× more (StaticPile in
 /// tests/test_physics_checks.cpp); settled by APGD with impact solves it crept 0.18 d̄ in 40 ms
-/// (docs/validation.md §5.4). The landing is an impact through the whole layer, which the
+/// (docs/performance.md). The landing is an impact through the whole layer, which the
 /// sweeps stop within ~200 steps and APGD's 40 iterations (without impact solves) only over
 /// thousands (the paper's packing: kinetic energy 6.6 → 2.7 m̄ g d̄ per grain in 700 steps,
 /// against 5.8 → 0.014 in 180 with the sweeps). The flow from one packing does not depend on
