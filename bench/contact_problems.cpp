@@ -26,7 +26,7 @@ constexpr double step_tolerance_d = 1e-5;  ///< of the steps that make the rest 
 constexpr double reference_tolerance_d = 1e-9;
 constexpr int solve_cap = 2000000;
 /// Bumped whenever the piles are built differently, so that no older cache is read.
-constexpr int depth_cache_version = 3;
+constexpr int depth_cache_version = 4;
 
 /// The scene of a depth pile: the paper's grains in a cell 64 d̄ wide and just tall enough for
 /// the placement lattice, gas off, APGD solved to step_tolerance_d; the settling's steps are
