@@ -3,7 +3,7 @@ include(GoogleTest)
 
 # One test binary per area keeps rebuilds small; all share the Kokkos-initialising main.
 add_library(grt_test_main STATIC test_main.cpp)
-target_link_libraries(grt_test_main PUBLIC grt_model grt_app_host grt_app_device GTest::gtest)
+target_link_libraries(grt_test_main PUBLIC grt_model grt_run grt_app_host grt_app_device GTest::gtest)
 target_include_directories(grt_test_main PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 
 # Two OpenMP threads bound to two cores, as on the CI machine.
@@ -39,7 +39,7 @@ target_link_libraries(test_pressure PRIVATE grt_test_sparse_cholesky)
 
 # Output files are also checked by an independent reader (h5py); those checks skip without it.
 set(GRT_TEST_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python 3 with numpy and h5py for the output tests")
-grt_add_test(test_output test_output.cpp test_analyze.cpp test_snapshot_checks.cpp)
+grt_add_test(test_output test_output.cpp test_analyze.cpp test_snapshot_checks.cpp test_scene_run.cpp)
 # The tests read and corrupt files through the HDF5 wrapper of solver/io and the HDF5 C API.
 find_package(HDF5 REQUIRED COMPONENTS C)
 target_link_libraries(test_output PRIVATE HDF5::HDF5)
