@@ -19,7 +19,8 @@ import matplotlib
 import numpy as np
 
 import grt_analysis
-from grt_plots import MEAN_K, MM, PER_MM, SIGMA_K, add_threshold_option, finish_inset, plt, save
+from grt_plots import (MEAN_K, MM, PER_MM, SIGMA_K, add_threshold_option, finish_inset, interface_line, plt, save,
+                       solid_fraction_image)
 
 
 def evenly_spaced_frames(count, wanted):
@@ -40,15 +41,10 @@ def title(run, what):
 def snapshot(run, time_s, path):
     frame = int(np.argmin(np.abs(run.time_s - time_s)))
     rho = run.solid_fraction(frame)
-    half_dx, half_dy = 0.5 * run.dx_m * MM, 0.5 * run.dy_m * MM
-    extent = (-half_dx, run.width_m * MM + half_dx, -half_dy, run.height_m * MM + half_dy)
     aspect = run.height_m / run.width_m
     fig, ax = plt.subplots(figsize=(6.4, 4.9 * aspect + 1.0), constrained_layout=True)
-    image = ax.imshow(rho, origin="lower", extent=extent, cmap="gray_r", vmin=0.0, vmax=max(0.6, rho.max()),
-                      interpolation="nearest")
-    x_mm = np.arange(run.nx) * run.dx_m * MM
-    ax.plot(x_mm, run.interface_height_m[frame] * MM, color="tab:red", lw=1.4,
-            label=f"interface y(x), ρ = {run.threshold:g}")
+    image = solid_fraction_image(ax, run, rho, max(0.6, rho.max()))
+    interface_line(ax, run, frame)
     ax.set(xlabel="x (mm)", ylabel="y (mm)", title=f"t = {run.time_s[frame]:.3f} s")
     ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
     fig.colorbar(image, ax=ax, label="solid fraction ρ", shrink=0.8)

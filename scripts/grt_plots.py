@@ -1,6 +1,8 @@
-"""Plotting pieces shared by figures.py and collapse.py: the Agg backend, units, labels."""
+"""Plotting pieces shared by figures.py, collapse.py and movie.py: the Agg backend, units, labels,
+the solid fraction of a frame with its interface."""
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402,F401  (re-exported for the scripts)
@@ -22,6 +24,21 @@ def finish_inset(inset, ylabel):
     inset.set_ylabel(ylabel, fontsize=7)
     inset.set_ylim(0, None)
     inset.tick_params(labelsize=7)
+
+
+def solid_fraction_image(ax, run, rho, vmax):
+    """rho (ny, nx) of `run` (a grt_analysis.Run) on the cell in mm, white (0) to black (vmax),
+    each node's value over its own cell."""
+    half_dx, half_dy = 0.5 * run.dx_m * MM, 0.5 * run.dy_m * MM
+    extent = (-half_dx, run.width_m * MM + half_dx, -half_dy, run.height_m * MM + half_dy)
+    return ax.imshow(rho, origin="lower", extent=extent, cmap="gray_r", vmin=0.0, vmax=vmax, interpolation="nearest")
+
+
+def interface_line(ax, run, frame):
+    """The interface y(x) of a frame of `run`, in mm, over its solid fraction."""
+    x_mm = np.arange(run.nx) * run.dx_m * MM
+    return ax.plot(x_mm, run.interface_height_m[frame] * MM, color="tab:red", lw=1.4,
+                   label=f"interface y(x), ρ = {run.threshold:g}")[0]
 
 
 def save(fig, path):

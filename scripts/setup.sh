@@ -53,7 +53,7 @@ fi
 PACKAGES=(g++ cmake ninja-build git pkg-config xz-utils
   libeigen3-dev libfftw3-dev libhdf5-dev hdf5-tools
   libgtest-dev libbenchmark-dev libtomlplusplus-dev libcli11-dev libopenmpi-dev openmpi-bin
-  clang-format python3-numpy python3-matplotlib python3-h5py)
+  clang-format python3-numpy python3-matplotlib python3-h5py python3-pil ffmpeg)
 ((PARAVIEW)) && PACKAGES+=(paraview python3-paraview)
 KOKKOS_VERSION=3.4.1
 CACHE_DIR=${GRT_CACHE_DIR:-/var/cache/grt-kokkos}

@@ -91,3 +91,9 @@ set_tests_properties(ensemble_sequential PROPERTIES ENVIRONMENT "${GRT_TEST_ENVI
 # scripts/collapse_report.py on a summary with one size off the others' band at known times.
 add_test(NAME collapse_report COMMAND ${GRT_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/collapse_report_check.py
                                       ${CMAKE_CURRENT_BINARY_DIR}/collapse-report)
+
+# scripts/movie.py (tests/movie_check.py): GIFs of a synthetic run and of the tiny run with its
+# grains, an MP4 where ffmpeg is installed, and the files it refuses.
+add_test(NAME movie COMMAND ${GRT_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/movie_check.py
+                            ${CMAKE_CURRENT_BINARY_DIR}/movie ${GRT_TINY_RUN}/run.h5)
+set_tests_properties(movie PROPERTIES FIXTURES_REQUIRED tiny_run)
