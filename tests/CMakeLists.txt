@@ -97,3 +97,9 @@ add_test(NAME collapse_report COMMAND ${GRT_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_
 add_test(NAME movie COMMAND ${GRT_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/movie_check.py
                             ${CMAKE_CURRENT_BINARY_DIR}/movie ${GRT_TINY_RUN}/run.h5)
 set_tests_properties(movie PROPERTIES FIXTURES_REQUIRED tiny_run)
+
+# Every command line of README.md and docs/*.md runs as written, or, where that is too expensive
+# (tests/docs_commands.py's allow-list), is accepted by its program's --help.
+add_test(NAME docs_commands COMMAND ${GRT_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs_commands.py
+                                    ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(docs_commands PROPERTIES ENVIRONMENT "${GRT_TEST_ENVIRONMENT}")
