@@ -8,7 +8,8 @@ another build/*/bin/ or build/*/tests/ binary, scripts/... (also as ./scripts/..
 python3), cmake, ctest; after any VAR=value settings, a "$ " prompt, a launcher (mpirun, time,
 taskset, ...) or sbatch --wrap. Lines ending in a backslash are joined, "a && b" are two
 commands, "# ..." comments are dropped, and a "..." argument ("a.h5 b.h5 ...": more of the same)
-is left out. Section names play no part: a command anywhere in those files is found.
+is left out. Section names play no part: a command anywhere in those files is found. The
+extractor is first checked on a sample of these forms (EXTRACTOR_SAMPLE).
 
 Each command either runs or, where running it is too expensive, has its syntax checked:
 
@@ -76,7 +77,7 @@ class Command:
 def code_lines(path):
     """(block, line number, text) of every line in a code block of a markdown file: fenced blocks
     with a shell's or no language, and indented blocks (four spaces after a blank line); `block`
-    counts the blocks."""
+    counts the blocks and the blank-separated parts of indented ones."""
     lines = open(path, encoding="utf-8").read().split("\n")
     fence, in_indented, previous_blank, block = None, False, True, 0
     for number, line in enumerate(lines, start=1):
@@ -92,7 +93,7 @@ def code_lines(path):
             continue
         indented = line.startswith("    ") or line.startswith("\t")
         if indented and (previous_blank or in_indented):
-            if not in_indented:
+            if previous_blank:  # a blank line parts commands and a transcript's output
                 block += 1
             in_indented = True
             yield block, number, line.strip()
@@ -418,6 +419,55 @@ def check_file(path, shown_as, source_dir, build_dir, root):
     return failures
 
 
+EXTRACTOR_SAMPLE = """# Any title, any section
+
+Prose naming `grt-kokkos run` inline is no command.
+
+    build/release/bin/grt-kokkos run --set time.end_s=0.1   # a comment
+    OMP_NUM_THREADS=1 build/release/bin/grt-bench-simulation \\
+        --benchmark_filter=BM_X
+
+- a list item
+
+```bash
+python3 scripts/figures.py a.h5 b.h5 ... && ./scripts/setup.sh --cuda
+```
+
+```python
+grt-kokkos run  # in a Python block: no command
+```
+
+    $ grt-kokkos run -o a.h5
+    error: the simulation failed at step 3, t = 0.1 s: overlap
+    $ echo $?
+    3
+
+    sbatch --wrap "grt-kokkos ensemble --seeds 1 -o s --summary-only"
+    time mpirun -np 2 -x OMP_NUM_THREADS build/release/bin/grt-kokkos ensemble --seeds 1,2 -o s
+"""
+
+EXTRACTOR_EXPECTED = [  # line, environment, command, documented error
+    (5, {}, "build/release/bin/grt-kokkos run --set time.end_s=0.1", None),
+    (6, {"OMP_NUM_THREADS": "1"}, "build/release/bin/grt-bench-simulation --benchmark_filter=BM_X", None),
+    (12, {}, "python3 scripts/figures.py a.h5 b.h5", None),
+    (12, {}, "./scripts/setup.sh --cuda", None),
+    (19, {}, "grt-kokkos run -o a.h5", "error: the simulation failed at step "),
+    (24, {}, "grt-kokkos ensemble --seeds 1 -o s --summary-only", None),
+    (25, {}, "build/release/bin/grt-kokkos ensemble --seeds 1,2 -o s", None),
+]
+
+
+def check_extractor(work):
+    """The extractor finds exactly the commands of EXTRACTOR_SAMPLE, whatever its sections."""
+    sample = os.path.join(work, "sample.md")
+    open(sample, "w", encoding="utf-8").write(EXTRACTOR_SAMPLE)
+    found = [(c.line, c.env, " ".join(c.argv), documented_error(c)) for c in commands_of(sample, "sample.md")]
+    if found != EXTRACTOR_EXPECTED:
+        sys.stderr.write("the extractor found in its sample:\n" + "\n".join(map(str, found)) + "\nexpected:\n" +
+                         "\n".join(map(str, EXTRACTOR_EXPECTED)) + "\n")
+        sys.exit(1)
+
+
 def documents(source_dir):
     return [os.path.join(source_dir, "README.md")] + sorted(glob.glob(os.path.join(source_dir, "docs", "*.md")))
 
@@ -431,6 +481,7 @@ def main():
         return
     failures, started = [], time.monotonic()
     with tempfile.TemporaryDirectory(prefix="grt-docs-") as work:
+        check_extractor(work)
         for k, path in enumerate(documents(source_dir)):
             root = os.path.join(work, str(k))
             os.mkdir(root)
