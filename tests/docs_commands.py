@@ -232,9 +232,13 @@ class Workspace:
         return argv
 
     def run(self, argv, env=None):
+        """(exit status, output, seconds); 126 as a shell gives it for a program that cannot run."""
         started = time.monotonic()
-        done = subprocess.run(argv, cwd=self.root, capture_output=True, text=True, timeout=TIMEOUT_S,
-                              env=dict(os.environ, **(env or {})))
+        try:
+            done = subprocess.run(argv, cwd=self.root, capture_output=True, text=True, timeout=TIMEOUT_S,
+                                  env=dict(os.environ, **(env or {})))
+        except OSError as error:
+            return 126, f"{argv[0]}: {error.strerror}", time.monotonic() - started
         return done.returncode, done.stdout + done.stderr, time.monotonic() - started
 
 
