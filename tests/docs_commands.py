@@ -49,6 +49,7 @@ EXPENSIVE = [
     (r"scenes/prl2007", "the paper scene: settling its ~1e5 grains alone takes minutes on two cores"),
     (r"scenes/scale-series", "the paper's scale series: hours on two cores"),
     (r"GRT_BENCH_PAPER_PACKING", "needs the paper scene's packing (its settling takes minutes)"),
+    (r"--contact-depth", "the depth benchmark settles piles of up to 51 200 grains: an hour on two cores"),
     (r"scripts/(scale_series|convergence)\.py", "a study of many runs: minutes to hours"),
     (r"scripts/setup\.sh", "installs Debian packages and builds Kokkos: it changes the machine"),
     (r"scripts/gpu-check\.sh", "builds a CUDA Kokkos and the project, and needs a GPU"),
@@ -329,10 +330,14 @@ def shortened(argv):
 
 def stand_in_inputs(command, workspace):
     """Makes a synthetic run for every run file a script reads that is not there; returns the
-    inputs that cannot be stood in for (an ensemble summary)."""
+    inputs that cannot be stood in for (an ensemble summary, a benchmark's JSON: this test
+    lists benchmarks, it never times them)."""
     missing = []
     for word in script_argv(command.argv)[1:]:
-        if not word.endswith(".h5") or os.path.exists(os.path.join(workspace.root, word)):
+        if not word.endswith((".h5", ".json")) or os.path.exists(os.path.join(workspace.root, word)):
+            continue
+        if word.endswith(".json"):
+            missing.append(word)
             continue
         if os.path.basename(word) == "summary.h5":
             missing.append(word)
