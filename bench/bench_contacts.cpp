@@ -10,15 +10,21 @@
 // and close everywhere (BM_ContactSweepsFalling). The first step closes the gaps (up to ~3e-9 m)
 // of the lattice; the second starts with every contact closed, a hyperstatic packing whose
 // impulses are not unique. Besides the time, each solve reports its error against a tightly
-// converged one (Gauss–Seidel to 1e-10 d̄), the largest grain velocity difference times Δt in
-// mean diameters (`error_d`; not at 1e6 grains): time against accuracy, to pick a solver by.
+// converged one (Gauss–Seidel to 1e-10 d̄, once per problem), the largest grain velocity
+// difference times Δt in mean diameters (`error_d`; not at 1e6 grains): time against accuracy,
+// to pick a solver by.
 // Bytes are what each kernel must read and write, counted once per entry.
 
 #include <Kokkos_Core.hpp>
 
 #include <Kokkos_Random.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "bandwidth.hpp"
 #include "bench_options.hpp"
@@ -226,35 +232,42 @@ SweepProblem falling_step(long grains) {
   return p;
 }
 
+/// The grain velocities of `p` solved tightly (the reference variant), on the host: every variant
+/// and tolerance of one problem at one size solves the same problem, so it is solved once.
+const std::vector<Real>& reference_velocity(const char* problem, SweepProblem& p) {
+  static std::map<std::pair<std::string, long>, std::vector<Real>> references;
+  const auto [entry, missing] = references.try_emplace({problem, long(p.velocity.extent(0))});
+  if (missing) {
+    grt::ContactSolverWorkspace<Mem> workspace;
+    solve(p, sweep_settings(reference_variant, 10), workspace);
+    const auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.velocity);
+    entry->second.assign(host.data(), host.data() + host.size());
+  }
+  return entry->second;
+}
+
 /// The largest |v − v_reference| over the grains, times Δt, in mean diameters.
-double velocity_error_d(const grt::Grains<Mem>::Vector& velocity, const grt::Grains<Mem>::Vector& reference) {
+double velocity_error_d(const grt::Grains<Mem>::Vector& velocity, const std::vector<Real>& reference) {
+  const auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), velocity);
   double largest = 0.0;
-  Kokkos::parallel_reduce(
-      "bench::velocity_error", Kokkos::RangePolicy<Space>(0, velocity.extent(0)),
-      KOKKOS_LAMBDA(const int i, double& m) {
-        for (int d = 0; d < 2; ++d) m = grt::max_of(m, grt::abs_of(double(velocity(i, d)) - double(reference(i, d))));
-      },
-      Kokkos::Max<double>(largest));
+  for (std::size_t k = 0; k < reference.size(); ++k)
+    largest = std::max(largest, std::abs(double(host.data()[k]) - double(reference[k])));
   return largest * dt_s / grt::bench::bench_diameter_m;
 }
 
-/// Times solves of `p` from its start impulses; bytes are the sweeps' (colouring, gathers and
-/// the final measures are in the time, not in the bytes).
-void run_sweeps(benchmark::State& state, SweepProblem& p) {
+/// Times solves of `p` (the problem named `problem`) from its start impulses; bytes are the
+/// sweeps' (colouring, gathers and the final measures are in the time, not in the bytes).
+void run_sweeps(benchmark::State& state, SweepProblem& p, const char* problem) {
   const int variant = int(state.range(0));
   const auto settings = sweep_settings(variant, int(state.range(1)));
-  grt::ContactSolverWorkspace<Mem> workspace;
-  const auto report = solve(p, settings, workspace);  // untimed: the sweep count, and a warm-up
   const auto& contacts = p.detected.contacts;
   const double grains = double(p.detected.packing.grains.size());
+  // The reference first: its solve leaves its velocities in p.
+  const std::vector<Real>* reference = grains < 1e6 ? &reference_velocity(problem, p) : nullptr;
+  grt::ContactSolverWorkspace<Mem> workspace;
+  const auto report = solve(p, settings, workspace);  // untimed: the sweep count, and a warm-up
   const double bytes = report.iterations * sweep_bytes(settings.scheme, contacts, grains, contacts.incident_count);
-  grt::Grains<Mem>::Vector solution("solution", p.velocity.extent(0));
-  Kokkos::deep_copy(solution, p.velocity);
-  if (grains < 1e6) {
-    grt::ContactSolverWorkspace<Mem> reference_workspace;
-    solve(p, sweep_settings(reference_variant, 10), reference_workspace);
-    state.counters["error_d"] = velocity_error_d(solution, p.velocity);
-  }
+  if (reference) state.counters["error_d"] = velocity_error_d(p.velocity, *reference);
   grt::bench::run_kernel(state, bytes, [&] { solve(p, settings, workspace); });
   state.SetLabel(variant_name(variant));
   contact_counters(state, contacts, grains);
@@ -269,28 +282,29 @@ void run_sweeps(benchmark::State& state, SweepProblem& p) {
 
 void BM_ContactSweeps(benchmark::State& state) {
   auto p = resting_step(state.range(2));
-  run_sweeps(state, p);
+  run_sweeps(state, p, "resting");
 }
 
 void BM_ContactSweepsWarmStarted(benchmark::State& state) {
   auto p = warm_started_second_step(state.range(2));
-  run_sweeps(state, p);
+  run_sweeps(state, p, "second_step");
 }
 
 void BM_ContactSweepsFalling(benchmark::State& state) {
   auto p = falling_step(state.range(2));
-  run_sweeps(state, p);
+  run_sweeps(state, p, "falling");
 }
 
-/// {variant, tolerance exponent, grains}: every tolerance at 1e4 grains, 1e-3 and 1e-4 at 1e5
-/// for Gauss–Seidel and APGD; with GRT_BENCH_LONG=1 every tolerance at 1e5 as well, and 1e-3 and
+/// {variant, tolerance exponent, grains}: 1e-3 … 1e-5 at 1e4 grains, 1e-3 and 1e-4 at 1e5 for
+/// Gauss–Seidel and APGD; with GRT_BENCH_LONG=1 every tolerance at 1e4 and 1e5, and 1e-3 and
 /// 1e-4 at 1e6 (tighter solves take minutes there on two cores).
 void cold_arguments(benchmark::internal::Benchmark* b) {
   const bool all = grt::bench::long_benchmarks();
   for (long grains : {10000L, 100000L, 1000000L})
     for (int exponent : {3, 4, 5, 6})
       for (int variant : {0, 1, 2, 3, 4, 5}) {
-        const bool quick = grains == 10000L || (grains == 100000L && exponent <= 4 && (variant == 2 || variant == 5));
+        const bool quick = (grains == 10000L && exponent <= 5) ||
+                           (grains == 100000L && exponent <= 4 && (variant == 2 || variant == 5));
         const bool slow_ok = grains < 1000000L || exponent <= 4;
         if (all ? slow_ok : quick) b->Args({variant, exponent, grains});
       }

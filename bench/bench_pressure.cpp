@@ -9,8 +9,9 @@
 // 2. Solvers on the paper-like system (tests/pressure_fields.hpp, Δt = 2e-5 s, ρ_c = 0.25) of
 //    the paper grid and 2× / 4× finer, from a zero initial guess to a relative residual of
 //    1e-10 (BM_Solver/<grid>/<solver>), multigrid setup included; Jacobi and Gauss–Seidel get
-//    ~40 s of sweeps at most on the paper grid, ~20 s on the finer ones. Printed: the residual and the error (max norm,
-//    against a multigrid-CG solution at 1e-13) versus wall time, as lines
+//    ~40 s of sweeps at most on the paper grid, ~20 s on the finer ones (with GRT_BENCH_LONG=1
+//    only). Printed: the residual and the error (max norm, against a multigrid-CG solution at
+//    1e-13) versus wall time, as lines
 //      curve <grid> <solver> <seconds> <iterations> <rel_residual> <rel_error>
 //    and the time, iterations and error at 1e-6 and at 1e-10 as a line "table ...", also as
 //    the counters t_1e-06_s, it_1e-06, t_1e-10_s, it_1e-10 (−1: not reached).
@@ -31,6 +32,7 @@
 #include <vector>
 
 #include "bandwidth.hpp"
+#include "bench_options.hpp"
 #include "kernels/stencil.hpp"
 #include "kernels/stencil_transfer.hpp"
 #include "solver/pressure/pressure_solver.hpp"
@@ -333,6 +335,7 @@ const bool registered = [] {
   for (const int refinement : {1, 2, 4})
     for (const auto kind :
          {SolverKind::jacobi, SolverKind::gauss_seidel, SolverKind::multigrid, SolverKind::multigrid_cg}) {
+      if (refinement > 1 && relaxation(kind) && !grt::bench::long_benchmarks()) continue;  // ~20 s each
       const std::string name = "BM_Solver/" + grid_name(paper_grid(refinement)) + "/" + grt::to_string(kind);
       benchmark::RegisterBenchmark(name.c_str(), BM_Solver, refinement, kind)
           ->UseManualTime()
