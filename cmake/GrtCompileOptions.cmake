@@ -37,7 +37,11 @@ if(NOT "CUDA" IN_LIST Kokkos_DEVICES AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clan
   endif()
 endif()
 
+# -fno-sanitize-recover: the first error a sanitizer finds stops the program (UndefinedBehaviorSanitizer
+# would print it and go on), in the tests, the fuzzers and every run alike.
 if(GRT_SANITIZE)
-  target_compile_options(grt_options INTERFACE -fsanitize=${GRT_SANITIZE} -fno-omit-frame-pointer)
+  target_compile_options(grt_options INTERFACE -fsanitize=${GRT_SANITIZE} -fno-sanitize-recover=all
+                                               -fno-omit-frame-pointer)
   target_link_options(grt_options INTERFACE -fsanitize=${GRT_SANITIZE})
 endif()
+
