@@ -45,3 +45,11 @@ if(GRT_SANITIZE)
   target_link_options(grt_options INTERFACE -fsanitize=${GRT_SANITIZE})
 endif()
 
+# The fuzz targets (tests/fuzz): every file of ours gets libFuzzer's coverage instrumentation;
+# the fuzz_* programs link libFuzzer itself. Needs a sanitizer runtime (GRT_SANITIZE).
+if(GRT_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT GRT_SANITIZE)
+    message(FATAL_ERROR "GRT_BUILD_FUZZERS needs clang and GRT_SANITIZE (the fuzz preset: clang++-14, address,undefined)")
+  endif()
+  target_compile_options(grt_options INTERFACE -fsanitize=fuzzer-no-link)
+endif()

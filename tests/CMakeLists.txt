@@ -91,3 +91,6 @@ set_tests_properties(ensemble_sequential PROPERTIES ENVIRONMENT "${GRT_TEST_ENVI
 # scripts/collapse_report.py on a summary with one size off the others' band at known times.
 add_test(NAME collapse_report COMMAND ${GRT_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/collapse_report_check.py
                                       ${CMAKE_CURRENT_BINARY_DIR}/collapse-report)
+
+# The readers' fuzz targets, each fed its corpus (tests/fuzz/corpus, docs/fuzzing.md).
+add_subdirectory(fuzz)
