@@ -157,6 +157,14 @@ TEST(Scene, EveryBadValueIsRejectedWithItsKeyLineAndWhatIsAllowed) {
   }
 }
 
+TEST(Scene, AValueOfTheWrongTypeIsShownAsWritten) {
+  // Arrays and tables value by value: toml++'s own printing of them is undefined behaviour for a
+  // number below 1 in magnitude (found by tests/fuzz, fuzz_scene_toml).
+  const grt::SceneError error = error_of(valid_scene_with("cell.height_m", "[0.01, -2, { a = 1.5 }, \"x\", []]").text);
+  EXPECT_TRUE(contains(error.what(), "[0.01, -2, { a = 1.5 }, \"x\", []] is an array; allowed: a number"))
+      << error.what();
+}
+
 TEST(Scene, AFixedTimeStepNeedsNoAdaptiveBounds) {
   const std::string text = valid_scene_with("time.dt_mode", "\"fixed\"").text;
   EXPECT_NO_THROW(grt::parse_scene(text, "test.toml", {"time.dt_min_s=1e-3", "time.dt_s=2e-5"}));

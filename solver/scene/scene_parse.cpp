@@ -216,11 +216,26 @@ struct Reader<std::optional<T>> {
   static std::string expected() { return Reader<T>::expected(); }
 };
 
-/// The text of a value for messages: strings quoted, numbers as written.
+/// The text of a value for messages: strings quoted, numbers as written, arrays and tables value by
+/// value. Not toml++'s printing of arrays and tables: it estimates their width from log10 of each
+/// number cast to size_t, undefined behaviour for a number below 1 in magnitude (found by fuzzing).
 std::string shown(const toml::node& node) {
   if (const auto* v = node.as_string()) return "\"" + v->get() + "\"";
+  if (const auto* array = node.as_array()) {
+    std::string text = "[";
+    for (const toml::node& element : *array) text += (text.size() > 1 ? ", " : "") + shown(element);
+    return text + "]";
+  }
+  if (const auto* table = node.as_table()) {
+    std::string text = "{";
+    for (const auto& [name, value] : *table)
+      text += (text.size() > 1 ? ", " : " ") + std::string(name.str()) + " = " + shown(value);
+    return text + " }";
+  }
   std::ostringstream text;
-  node.visit([&](const auto& value) { text << value; });
+  node.visit([&](const auto& value) {
+    if constexpr (toml::is_value<decltype(value)>) text << value;
+  });
   return text.str();
 }
 
