@@ -165,6 +165,37 @@ TEST(Scene, AValueOfTheWrongTypeIsShownAsWritten) {
       << error.what();
 }
 
+TEST(Scene, ACharacterOutsideAsciiWhereTomlAllowsNoneNamesItsLineAndColumn) {
+  // toml++ 3.3's whitespace test is undefined behaviour for µ and many more (found by tests/fuzz),
+  // so such a character is refused before toml++ reads the text.
+  const SceneText scene = valid_scene_with("grains.diameter_m", "140\u00b5m");
+  const grt::SceneError error = error_of(scene.text);
+  EXPECT_EQ(error.where(), "test.toml:" + std::to_string(scene.line) + ":17");
+  EXPECT_TRUE(
+      contains(error.what(), "not valid TOML: a character outside ASCII (U+00B5) outside a string or a comment"))
+      << error.what();
+  const grt::SceneError in_multi_line_string =
+      error_of(valid_scene_with("contacts.scheme", "\"\"\"apgd\\\n  \u00b0\"\"\"").text);
+  EXPECT_TRUE(contains(in_multi_line_string.what(), "(U+00B0) first after a line-ending backslash"))
+      << in_multi_line_string.what();
+  const grt::SceneError after_backslash = error_of(valid_scene_with("contacts.scheme", "\"\"\"\\\u03b1\"\"\"").text);
+  EXPECT_TRUE(contains(after_backslash.what(), "(U+03B1) right after a backslash")) << after_backslash.what();
+
+  // In comments and strings they are read as ever, and a byte order mark is skipped.
+  const std::string text = valid_scene_with().text;
+  EXPECT_NO_THROW(grt::parse_scene("\xef\xbb\xbf# 140 \u00b5m, 20 \u00b0C\n" + text, "test.toml"));
+  for (const std::string value : {"\"\u00b5\"", "'\u00b5'", "\"\"\"a \u00b5 \\n\u00b2\"\"\"", "'''\u00b5'''"}) {
+    const grt::SceneError not_a_choice = error_of(valid_scene_with("contacts.scheme", value).text);
+    EXPECT_TRUE(contains(not_a_choice.what(), "is not a choice")) << value << ": " << not_a_choice.what();
+  }
+  // An override's value is TOML; a bare word where a string is taken.
+  const grt::SceneError number = error_of(text, {"grains.diameter_m=140\u00b5m"});
+  EXPECT_EQ(number.where(), "--set grains.diameter_m=140\u00b5m");
+  EXPECT_TRUE(contains(number.what(), "'140\u00b5m' is not a TOML value (a character outside ASCII (U+00B5)"))
+      << number.what();
+  EXPECT_TRUE(contains(error_of(text, {"contacts.scheme=\u00b5"}).what(), "\"\u00b5\" is not a choice"));
+}
+
 TEST(Scene, AFixedTimeStepNeedsNoAdaptiveBounds) {
   const std::string text = valid_scene_with("time.dt_mode", "\"fixed\"").text;
   EXPECT_NO_THROW(grt::parse_scene(text, "test.toml", {"time.dt_min_s=1e-3", "time.dt_s=2e-5"}));

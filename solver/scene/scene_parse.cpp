@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <type_traits>
 
@@ -103,7 +105,108 @@ std::string allowed_names(std::string_view name, const std::vector<std::string_v
                    "unknown key; in [" + std::string(section) + "] " + allowed_names(name, names_in(section)));
 }
 
+/// A character of a TOML text that toml++ 3.3 cannot read, and where it is (1-based).
+struct UnreadableCharacter {
+  std::size_t line = 1, column = 1;
+  std::string problem;
+};
+
+/// "U+00B5" for the UTF-8 sequence at text[at], or "byte 0xC3" if there is none.
+std::string code_point_at(std::string_view text, std::size_t at) {
+  const auto byte = [&](std::size_t k) { return k < text.size() ? unsigned(static_cast<unsigned char>(text[k])) : 0u; };
+  const unsigned lead = byte(at);
+  const std::size_t length = lead >= 0xF0 ? 4 : lead >= 0xE0 ? 3 : 2;
+  unsigned code = lead & (0x7Fu >> length);
+  bool valid = lead >= 0xC2 && lead <= 0xF4;
+  for (std::size_t k = 1; k < length; ++k) {
+    valid = valid && (byte(at + k) & 0xC0u) == 0x80u;
+    code = (code << 6) | (byte(at + k) & 0x3Fu);
+  }
+  char out[16];
+  std::snprintf(out, sizeof out, valid ? "U+%04X" : "byte 0x%02X", valid ? code : lead);
+  return out;
+}
+
+/// The first character toml++ 3.3 would test for being whitespace although it is not ASCII: one
+/// outside strings and comments (TOML allows none there), or in a multi-line basic string right
+/// after a backslash, or first after a line-ending backslash. Its test is undefined behaviour
+/// (unreachable code) for many such characters: U+00A1 to U+0499, among them µ, °, ² and
+/// Greek letters, and two more ranges (found by tests/fuzz, fuzz_scene_toml).
+std::optional<UnreadableCharacter> character_toml_cannot_read(std::string_view text) {
+  enum class In { value, comment, basic_string, literal_string, multi_line_basic, multi_line_literal } in = In::value;
+  UnreadableCharacter at;
+  at.column = 0;                                                // characters of the line before i
+  std::size_t i = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;  // a byte order mark, which toml++ skips
+  const auto advance = [&](std::size_t bytes) {
+    for (const std::size_t end = std::min(i + bytes, text.size()); i < end; ++i) {
+      if (text[i] == '\n')
+        at.line += 1, at.column = 0;
+      else if ((static_cast<unsigned char>(text[i]) & 0xC0u) != 0x80u)
+        at.column += 1;
+    }
+  };
+  const auto quotes = [&](char quote) {  // the run of `quote` at i, of which a closing delimiter takes up to 5
+    std::size_t run = 0;
+    while (i + run < text.size() && text[i + run] == quote) ++run;
+    return run;
+  };
+  const auto refuse = [&](const std::string& where) {
+    at.column += 1;  // the character at i
+    at.problem = "a character outside ASCII (" + code_point_at(text, i) + ") " + where;
+    return at;
+  };
+  while (i < text.size()) {
+    const char c = text[i];
+    const bool ascii = (static_cast<unsigned char>(c) & 0x80u) == 0;
+    switch (in) {
+      case In::value:
+        if (!ascii) return refuse("outside a string or a comment, where TOML allows none");
+        if (c == '#') in = In::comment;
+        if (c == '"' || c == '\'') {
+          const bool multi_line = quotes(c) >= 3;
+          in = c == '"' ? (multi_line ? In::multi_line_basic : In::basic_string)
+                        : (multi_line ? In::multi_line_literal : In::literal_string);
+          advance(multi_line ? 3 : 1);
+          continue;
+        }
+        break;
+      case In::comment:
+        if (c == '\n') in = In::value;
+        break;
+      case In::basic_string:
+      case In::literal_string:
+        if (c == '\n' || c == (in == In::basic_string ? '"' : '\'')) in = In::value;
+        if (c == '\\' && in == In::basic_string) advance(1);  // the escaped character is part of the string
+        break;
+      case In::multi_line_literal:
+      case In::multi_line_basic: {
+        const char quote = in == In::multi_line_basic ? '"' : '\'';
+        if (c == quote && quotes(quote) >= 3) {
+          advance(std::min<std::size_t>(quotes(quote), 5));
+          in = In::value;
+          continue;
+        }
+        if (c != '\\' || in == In::multi_line_literal) break;
+        advance(1);
+        if (i < text.size() && (static_cast<unsigned char>(text[i]) & 0x80u))
+          return refuse("right after a backslash in a multi-line string, which toml++ 3.3 cannot read");
+        if (i < text.size() && text.find_first_of(" \t\r\n", i) != i) break;  // an escape: \" or \n, say
+        while (i < text.size() && text.find_first_of(" \t\r\n", i) == i) advance(1);
+        if (i < text.size() && (static_cast<unsigned char>(text[i]) & 0x80u))
+          return refuse("first after a line-ending backslash in a multi-line string, which toml++ 3.3 cannot read");
+        continue;
+      }
+    }
+    advance(1);
+  }
+  return std::nullopt;
+}
+
 toml::table parse_document(std::string_view text, std::string_view source_name) {
+  if (const auto unreadable = character_toml_cannot_read(text))
+    throw SceneError(
+        std::string(source_name) + ":" + std::to_string(unreadable->line) + ":" + std::to_string(unreadable->column),
+        "", "not valid TOML: " + unreadable->problem);
   try {
     return toml::parse(text, source_name);
   } catch (const toml::parse_error& error) {
@@ -282,12 +385,17 @@ std::string trimmed(std::string_view text) {
 toml::table parse_override_value(const std::string& key, const std::string& value, const std::string& at) {
   const Expected expected = expected_of(key);
   std::string problem;
-  try {
-    toml::table parsed = toml::parse("value = " + value, at);
-    if (parsed.size() == 1) return parsed;
-    problem = "'" + value + "' is not a single TOML value";
-  } catch (const toml::parse_error& error) {
-    problem = "'" + value + "' is not a TOML value (" + std::string(error.description()) + ")";
+  const std::string text = "value = " + value;
+  if (const auto unreadable = character_toml_cannot_read(text)) {
+    problem = "'" + value + "' is not a TOML value (" + unreadable->problem + ")";
+  } else {
+    try {
+      toml::table parsed = toml::parse(text, at);
+      if (parsed.size() == 1) return parsed;
+      problem = "'" + value + "' is not a single TOML value";
+    } catch (const toml::parse_error& error) {
+      problem = "'" + value + "' is not a TOML value (" + std::string(error.description()) + ")";
+    }
   }
   if (!expected.takes_string) throw SceneError(at, key, problem + "; allowed: " + expected.description);
   toml::table bare;

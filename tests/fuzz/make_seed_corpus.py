@@ -1,6 +1,8 @@
 """Writes the seed inputs of the fuzz targets (docs/fuzzing.md) into tests/fuzz/corpus/<target>/seed-*.
 
-    /usr/bin/python3 tests/fuzz/make_seed_corpus.py build/release/bin/grt-kokkos
+    /usr/bin/python3 tests/fuzz/make_seed_corpus.py build/release/bin/grt-kokkos [TARGET ...]
+
+(the seeds of the TARGETs named, of scene_toml, scene_set, snapshot and output; all without).
 
 The seeds are every case of the bad-input tests, as the file or the --set arguments a user would
 hand the program, and the good inputs they start from: a tiny run's output, checkpoint and packing
@@ -64,6 +66,10 @@ BAD_VALUES = [  # Scene.EveryBadValueIsRejectedWithItsKeyLineAndWhatIsAllowed
     ("time.dt_s", "1.0"), ("time.dt_min_s", "1e-3"), ("time.dt_s", "1e-3"), ("contacts.scheme", '"sor"'),
     ("pressure.method", '"cg"'), ("gas.solid_fraction_conversion", '"volume"'), ("time.dt_mode", '"variable"'),
     ("time.step_limit", '"slowest_grain"'), ("grains.diamter_m", "1e-4"),
+    # Scene.AValueOfTheWrongTypeIsShownAsWritten, Scene.ACharacterOutsideAsciiWhereTomlAllowsNone...
+    ("cell.height_m", '[0.01, -2, { a = 1.5 }, "x", []]'), ("grains.diameter_m", "140\u00b5m"),
+    ("contacts.scheme", '"""apgd\\\n  \u00b0"""'), ("contacts.scheme", '"""\\\u03b1"""'),
+    ("contacts.scheme", '"""a \u00b5 \\n\u00b2"""'), ("contacts.scheme", "'''\u00b5'''"),
 ]
 # tests/ensemble_check.py's scenes: one refused by validation, one whose settling fails.
 TINY_SCENE = "[cell]\nwidth_m = 0.003\nheight_m = 0.004\n\n[grains]\ncount = 150\n\n[time]\nend_s = 0.004\n\n" \
@@ -83,7 +89,7 @@ def scene_seeds(resolved_toml):
              "ensemble-broken.toml": TINY_SCENE.replace("count = 150", "count = 150\npolydispersity = 2.0"),
              "ensemble-unstable.toml": TINY_SCENE.replace("end_s = 0.004", 'end_s = 0.004\ndt_mode = "fixed"\n'
                                                                            "dt_s = 0.003"),
-             "empty.toml": ""}
+             "empty.toml": "", "byte-order-mark.toml": "\ufeff# 140 \u00b5m, 20 \u00b0C\n" + valid_scene_with()}
     for key in ("cell.width_m", "cell.height_m", "time.end_s"):
         seeds["required-%s.toml" % key] = valid_scene_with(key)
     for number, (key, value) in enumerate(BAD_VALUES):
@@ -97,7 +103,7 @@ def scene_seeds(resolved_toml):
 BAD_OVERRIDES = [  # Scene.BadOverridesNameTheOverride, each after gas.enabled=false as there
     "gas.viscosity_Pa_s", "=1e-5", "gas.viscosity_Pa_s=", "gas.viscosity=1e-5", "gass.enabled=true",
     "gas.viscosity_Pa_s=abc", "gas.viscosity_Pa_s=1 x = 2", "gas.viscosity_Pa_s=1\nx = 2", "gas.enabled=3",
-    "grains.diameter_m=-1", "contacts.scheme=sor",
+    "grains.diameter_m=-1", "contacts.scheme=sor", "grains.diameter_m=140\u00b5m", "contacts.scheme=\u00b5",
 ]
 GOOD_OVERRIDES = {
     "before-validation": ["time.dt_min_s=1e-6", "gas.viscosity_Pa_s = 2e-5", "contacts.scheme=jacobi",
@@ -274,10 +280,11 @@ def compact_output(run_output, path):
 
 
 def main():
-    if len(sys.argv) != 2:
+    if len(sys.argv) < 2:
         sys.exit(__doc__)
     program = os.path.abspath(sys.argv[1])
-    for target in ("scene_toml", "scene_set", "snapshot", "output"):
+    targets = sys.argv[2:] or ["scene_toml", "scene_set", "snapshot", "output"]
+    for target in targets:
         os.makedirs(os.path.join(CORPUS, target), exist_ok=True)
         for old in glob.glob(seed_path(target, "*")):
             os.remove(old)
@@ -289,14 +296,14 @@ def main():
         checkpoint, packing = os.path.join(d, "run.ckpt"), os.path.join(d, "run-packing.ckpt")
         with h5py.File(output, "r") as f:
             resolved = f.attrs["scene"]
-        scene_seeds(resolved)
-        set_seeds()
-        snapshot_seeds(checkpoint, packing, output)
-        output_seeds(output, checkpoint)
-    for target in sorted(os.listdir(CORPUS)):
+        seeds = {"scene_toml": lambda: scene_seeds(resolved), "scene_set": set_seeds,
+                 "snapshot": lambda: snapshot_seeds(checkpoint, packing, output),
+                 "output": lambda: output_seeds(output, checkpoint)}
+        for target in targets:
+            seeds[target]()
+    for target in targets:
         files = glob.glob(seed_path(target, "*"))
         print("%s: %d seeds, %d bytes" % (target, len(files), sum(os.path.getsize(f) for f in files)))
-
 
 if __name__ == "__main__":
     main()
