@@ -8,10 +8,11 @@ if(GRT_BUILD_FUZZERS)
   add_custom_target(fuzzers)
 endif()
 
-# grt_add_fuzz_target(<target> LIBRARIES <host-only layers> [INPUTS <folders of the source tree>]):
-# fuzz_<target>.cpp, linked with the layers given, fed corpus/<target> and the INPUTS folders.
+# grt_add_fuzz_target(<target> LIBRARIES <host-only layers> [INPUTS <folders of the source tree>]
+#                     [HDF5_MUTATOR]): fuzz_<target>.cpp, linked with the layers given, fed corpus/<target>
+# and the INPUTS folders; HDF5_MUTATOR: libFuzzer mutates its inputs as HDF5 files (hdf5_mutator.cpp).
 function(grt_add_fuzz_target target)
-  cmake_parse_arguments(F "" "" "LIBRARIES;INPUTS" ${ARGN})
+  cmake_parse_arguments(F "HDF5_MUTATOR" "" "LIBRARIES;INPUTS" ${ARGN})
   set(corpus "${GRT_FUZZ_CORPUS}/${target}")
   foreach(folder IN LISTS F_INPUTS)
     list(APPEND corpus "${PROJECT_SOURCE_DIR}/${folder}")
@@ -26,6 +27,11 @@ function(grt_add_fuzz_target target)
     add_executable(fuzz_${target} fuzz_${target}.cpp)
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
     add_dependencies(fuzzers fuzz_${target})
+    if(F_HDF5_MUTATOR)
+      find_package(HDF5 REQUIRED COMPONENTS C)
+      target_sources(fuzz_${target} PRIVATE hdf5_mutator.cpp)
+      target_link_libraries(fuzz_${target} PRIVATE HDF5::HDF5)
+    endif()
     # -runs=0: run every input of the corpus once, fuzz nothing.
     set(replay_command fuzz_${target} -runs=0 ${corpus})
     list(APPEND programs fuzz_${target})
@@ -40,5 +46,5 @@ endfunction()
 
 grt_add_fuzz_target(scene_toml LIBRARIES grt_scene INPUTS scenes scenes/scale-series)
 grt_add_fuzz_target(scene_set LIBRARIES grt_scene)
-grt_add_fuzz_target(snapshot LIBRARIES grt_io grt_scene)
-grt_add_fuzz_target(output LIBRARIES grt_app_ensemble grt_app_host grt_io grt_scene)
+grt_add_fuzz_target(snapshot LIBRARIES grt_io grt_scene HDF5_MUTATOR)
+grt_add_fuzz_target(output LIBRARIES grt_app_ensemble grt_app_host grt_io grt_scene HDF5_MUTATOR)
