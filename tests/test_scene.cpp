@@ -181,6 +181,13 @@ TEST(Scene, ACharacterOutsideAsciiWhereTomlAllowsNoneNamesItsLineAndColumn) {
   const grt::SceneError after_backslash = error_of(valid_scene_with("contacts.scheme", "\"\"\"\\\u03b1\"\"\"").text);
   EXPECT_TRUE(contains(after_backslash.what(), "(U+03B1) right after a backslash")) << after_backslash.what();
 
+  // A quote within a token starts no string for toml++ (found by fuzz_scene_toml and fuzz_scene_set).
+  for (const std::string value : {"0'\u00b5'", "1.\"\u00b5\"", "\"a\"\"\u00b5\"", "0[\"\u00b5\"]", "[0[\"\u00b5\"]]"}) {
+    const grt::SceneError in_token = error_of(valid_scene_with("time.end_s", value).text);
+    EXPECT_TRUE(contains(in_token.what(), "(U+00B5) outside a string or a comment"))
+        << value << ": " << in_token.what();
+  }
+
   // In comments and strings they are read as ever, and a byte order mark is skipped.
   const std::string text = valid_scene_with().text;
   EXPECT_NO_THROW(grt::parse_scene("\xef\xbb\xbf# 140 \u00b5m, 20 \u00b0C\n" + text, "test.toml"));
@@ -188,6 +195,8 @@ TEST(Scene, ACharacterOutsideAsciiWhereTomlAllowsNoneNamesItsLineAndColumn) {
     const grt::SceneError not_a_choice = error_of(valid_scene_with("contacts.scheme", value).text);
     EXPECT_TRUE(contains(not_a_choice.what(), "is not a choice")) << value << ": " << not_a_choice.what();
   }
+  const std::string array = valid_scene_with("contacts.scheme", "[ # \u00b0\n  \"\u00b5\" ]").text;
+  EXPECT_TRUE(contains(error_of(array).what(), "[\"\u00b5\"] is an array")) << error_of(array).what();
   // An override's value is TOML; a bare word where a string is taken.
   const grt::SceneError number = error_of(text, {"grains.diameter_m=140\u00b5m"});
   EXPECT_EQ(number.where(), "--set grains.diameter_m=140\u00b5m");
