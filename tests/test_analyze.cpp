@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -399,6 +400,77 @@ TEST(Analyze, ABadFrameFailsBeforeAnythingIsWrittenAndTheOldAnalysisStays) {
   content.poisoned_frame = 2;
   content.inline_analysis_rows = 1;
   expect_failure_changing_nothing(options_for(write_sample_output(dir, content)), "frame 2");
+}
+
+/// Replaces `name` of the closed output file `path` by a dataset of `dims`, values 0.5.
+void replace_dataset(const std::string& path, const std::string& name, const Shape& dims) {
+  grt::h5::File file(path, grt::h5::File::Mode::read_write);
+  file.remove(name);
+  const std::vector<double> values(grt::h5::File::element_count(dims), 0.5);
+  file.write<double>(name, values.data(), dims);
+  file.close();
+}
+
+TEST(Analyze, DatasetsThatDoNotFitTheGridAreErrorsNamingThem) {
+  // Found by tests/fuzz (fuzz_output): a scalar /time ended the program (std::out_of_range), a
+  // negative nx asked for 2^64 nodes, and a frame wider than the grid overflowed its buffer.
+  struct Edit {
+    std::function<void(const std::string& path)> edit;
+    std::string message;
+  };
+  const std::vector<Edit> edits = {
+      {[](const std::string& p) { replace_dataset(p, "/time", {}); }, "/time: expected a 1-D dataset"},
+      {[](const std::string& p) {
+         replace_dataset(p, "/particles/diameter", {3, 1});
+       },
+       "/particles/diameter: expected a 1-D dataset"},
+      {[](const std::string& p) { replace_dataset(p, "/step", {2}); }, "/step: fewer rows than /time has frames"},
+      {[](const std::string& p) {
+         replace_dataset(p, "/fields/solid_fraction", {3, ny, nx + 1});
+       },
+       "/fields/solid_fraction: expected (frames, ny, nx) = (at least 3, 16, 64)"},
+      {[](const std::string& p) {
+         replace_dataset(p, "/fields/solid_fraction", {2, ny, nx});
+       },
+       "/fields/solid_fraction: expected (frames, ny, nx)"},
+      {[](const std::string& p) {
+         grt::h5::File file(p, grt::h5::File::Mode::read_write);
+         file.set_attribute<std::int32_t>("/grid", "nx", -5);
+         file.close();
+       },
+       "/grid: nx = -5, ny = 16"},
+  };
+  for (const Edit& e : edits) {
+    TemporaryDirectory dir;
+    const std::string path = write_sample_output(dir);
+    e.edit(path);
+    expect_failure_changing_nothing(options_for(path), "error: " + path + ": " + e.message);
+  }
+}
+
+TEST(Analyze, FramesTheFileDoesNotHoldAreAnErrorBeforeAnythingIsAllocated) {
+  // Found by tests/fuzz: a shape is a number in a header. 2^40 frames of which none is stored
+  // were 8 TiB to allocate; HDF5 would have read them as fill values.
+  TemporaryDirectory dir;
+  const std::string path = write_sample_output(dir);
+  {
+    grt::h5::File file(path, grt::h5::File::Mode::read_write);
+    const std::vector<double> time_s(3, 0.0);
+    file.remove("/time");
+    file.write<double>("/time", time_s.data(), {3});
+    const hsize_t rows = hsize_t(1) << 40, dims[] = {rows, ny, nx}, chunk[] = {1, ny, nx};
+    const hsize_t most[] = {H5S_UNLIMITED, ny, nx};
+    file.remove("/fields/solid_fraction");
+    const hid_t space = H5Screate_simple(3, dims, most), properties = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(properties, 3, chunk);
+    H5Dclose(
+        H5Dcreate2(file.id(), "/fields/solid_fraction", H5T_IEEE_F64LE, space, H5P_DEFAULT, properties, H5P_DEFAULT));
+    H5Pclose(properties);
+    H5Sclose(space);
+    file.close();
+  }
+  expect_failure_changing_nothing(
+      options_for(path), "/fields/solid_fraction: the file does not hold its values (3 chunks needed, 0 stored)");
 }
 
 TEST(Analyze, AThresholdOutsideZeroToOneIsAnError) {

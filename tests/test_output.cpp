@@ -444,6 +444,43 @@ TEST(OutputFile, FailuresAreMessagesNamingTheFileNotHdf5Printouts) {
   }
 }
 
+TEST(Hdf5File, ReadsOnlyValuesTheFileHolds) {
+  // A shape is a number in a header (found by tests/fuzz): unwritten storage is refused before
+  // a read allocates for it, rather than read as HDF5's fill values.
+  TemporaryDirectory dir;
+  const std::string path = dir.file("shapes.h5");
+  {
+    grt::h5::File file(path, grt::h5::File::Mode::create_exclusive);
+    const std::vector<double> written{1.0, 2.0, 3.0};
+    file.write<double>("/written", written.data(), {3});
+    const hsize_t huge = hsize_t(1) << 37, one = 1, unlimited = H5S_UNLIMITED;
+    const hid_t contiguous = H5Screate_simple(1, &huge, nullptr), extendible = H5Screate_simple(1, &huge, &unlimited);
+    const hid_t chunked = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(chunked, 1, &one);
+    H5Dclose(
+        H5Dcreate2(file.id(), "/never_written", H5T_IEEE_F64LE, contiguous, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    H5Dclose(H5Dcreate2(file.id(), "/no_chunks", H5T_IEEE_F64LE, extendible, H5P_DEFAULT, chunked, H5P_DEFAULT));
+    H5Pclose(chunked);
+    H5Sclose(extendible);
+    H5Sclose(contiguous);
+    file.close();
+  }
+  const grt::h5::File file(path, grt::h5::File::Mode::read_only);
+  EXPECT_EQ(file.read<double>("/written"), (std::vector<double>{1.0, 2.0, 3.0}));
+  for (const std::string name : {"/never_written", "/no_chunks"}) {
+    try {
+      file.read<double>(name);
+      ADD_FAILURE() << "read " << name;
+    } catch (const grt::FileError& error) {
+      EXPECT_NE(std::string(error.what()).find(path + ": " + name + ": the file does not hold its values ("),
+                std::string::npos)
+          << error.what();
+    }
+  }
+  double value = 0.0;
+  EXPECT_THROW(file.read_rows<double>("/no_chunks", 5, 1, &value), grt::FileError);
+}
+
 /// A forked child that is killed and reaped when this goes out of scope, so a failed check in
 /// the parent never leaves it behind.
 class Child {

@@ -1,6 +1,8 @@
 #include "solver/io/hdf5_io.hpp"
 
 #include <algorithm>
+#include <limits>
+#include <optional>
 
 namespace grt::h5 {
 namespace {
@@ -62,6 +64,12 @@ Id variable_string_type(const std::string& file, const std::string& object) {
 hsize_t chunk_rows(hid_t file_type, const Shape& row_shape) {
   const hsize_t row_bytes = std::max<hsize_t>(1, H5Tget_size(file_type) * File::element_count(row_shape));
   return std::clamp<hsize_t>((hsize_t(64) << 10) / row_bytes, 1, 8192);
+}
+
+/// a × b, or nothing if that overflows.
+std::optional<hsize_t> product(hsize_t a, hsize_t b) {
+  if (b != 0 && a > std::numeric_limits<hsize_t>::max() / b) return std::nullopt;
+  return a * b;
 }
 
 }  // namespace
@@ -242,6 +250,75 @@ void File::write_raw(const std::string& dataset, hid_t memory_type, hid_t file_t
   check(set.close(), dataset, "cannot close dataset");
 }
 
+void File::require_stored(const std::string& dataset, hsize_t first_row, hsize_t row_count) const {
+  const Shape dims = shape(dataset);
+  Shape start(dims.size(), 0), count = dims;  // the selection: its rows, or everything of a scalar
+  if (!dims.empty()) start[0] = first_row, count[0] = row_count;
+  Id set(check(H5Dopen2(id(), dataset.c_str(), H5P_DEFAULT), dataset, "cannot open dataset"), H5Dclose);
+  Id type(check(H5Dget_type(set.get()), dataset, "cannot get type"), H5Tclose);
+  Id properties(check(H5Dget_create_plist(set.get()), dataset, "cannot get its layout"), H5Pclose);
+  std::optional<hsize_t> bytes = H5Tget_size(type.get()), all_bytes = bytes;
+  for (std::size_t d = 0; d < dims.size(); ++d) {
+    if (bytes) bytes = product(*bytes, count[d]);
+    if (all_bytes) all_bytes = product(*all_bytes, dims[d]);
+  }
+  if (!bytes || !all_bytes) fail(dataset, "its shape holds more values than can be counted");
+  if (*bytes == 0) return;
+  const auto short_of = [&](const std::string& what) {
+    fail(dataset, "the file does not hold its values (" + what + ")");
+  };
+  switch (H5Pget_layout(properties.get())) {
+    case H5D_COMPACT:
+    case H5D_CONTIGUOUS: {
+      hsize_t file_bytes = 0;
+      check(H5Fget_filesize(id(), &file_bytes), dataset, "cannot get the file size");
+      const hsize_t stored = H5Dget_storage_size(set.get());
+      if (stored < *all_bytes || *all_bytes > file_bytes)
+        short_of(std::to_string(stored) + " bytes stored of " + std::to_string(*all_bytes) + ", in a file of " +
+                 std::to_string(file_bytes));
+      return;
+    }
+    case H5D_CHUNKED: {
+      Shape chunk(dims.size());
+      if (H5Pget_chunk(properties.get(), int(chunk.size()), chunk.data()) != int(dims.size()) ||
+          std::find(chunk.begin(), chunk.end(), hsize_t(0)) != chunk.end())
+        fail(dataset, "cannot get its chunks");
+      // Every chunk the selection touches must be stored; there are at most as many as are stored
+      // in all, so the walk is bounded by the file's size.
+      Shape first(dims.size()), last(dims.size());
+      std::optional<hsize_t> touched = 1;
+      for (std::size_t d = 0; d < dims.size(); ++d) {
+        first[d] = start[d] / chunk[d];
+        last[d] = (start[d] + count[d] - 1) / chunk[d];
+        if (touched) touched = product(*touched, last[d] - first[d] + 1);
+      }
+      Id space(check(H5Dget_space(set.get()), dataset, "cannot get dataspace"), H5Sclose);
+      hsize_t stored = 0;
+      check(H5Dget_num_chunks(set.get(), space.get(), &stored), dataset, "cannot count its chunks");
+      if (!touched || *touched > stored)
+        short_of((touched ? std::to_string(*touched) : std::string("too many")) + " chunks needed, " +
+                 std::to_string(stored) + " stored");
+      Shape index = first, offset(dims.size());
+      for (hsize_t k = 0; k < *touched; ++k) {
+        for (std::size_t d = 0; d < dims.size(); ++d) offset[d] = index[d] * chunk[d];
+        unsigned filters = 0;
+        haddr_t address = HADDR_UNDEF;
+        hsize_t size = 0;
+        if (H5Dget_chunk_info_by_coord(set.get(), offset.data(), &filters, &address, &size) < 0 ||
+            address == HADDR_UNDEF)
+          short_of("a chunk it needs was never written");
+        for (std::size_t d = dims.size(); d-- > 0;) {  // the next chunk, last dimension fastest
+          if (++index[d] <= last[d]) break;
+          index[d] = first[d];
+        }
+      }
+      return;
+    }
+    default:
+      fail(dataset, "is not stored in this file (a virtual dataset?)");
+  }
+}
+
 void File::read_raw(const std::string& dataset, hid_t memory_type, void* values, std::size_t count) const {
   Id set(check(H5Dopen2(id(), dataset.c_str(), H5P_DEFAULT), dataset, "cannot open dataset"), H5Dclose);
   if (count > 0) check(H5Dread(set.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values), dataset, "cannot read");
@@ -253,6 +330,7 @@ void File::read_rows_raw(const std::string& dataset, hid_t memory_type, hsize_t 
   if (count.empty() || first_row + row_count > count[0])
     fail(dataset, "rows " + std::to_string(first_row) + ".." + std::to_string(first_row + row_count) +
                       " out of range (it has " + std::to_string(count.empty() ? 0 : count[0]) + ")");
+  require_stored(dataset, first_row, row_count);
   count[0] = row_count;
   Shape start(count.size(), 0);
   start[0] = first_row;

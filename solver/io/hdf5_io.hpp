@@ -124,14 +124,17 @@ class File {
   void write(const std::string& dataset, const T* values, const Shape& shape) {
     write_raw(dataset, Type<T>::memory(), Type<T>::file(), values, shape);
   }
+  /// Every value of the dataset, row-major. Throws FileError if require_stored() does.
   template <class T>
   std::vector<T> read(const std::string& dataset) const {
-    std::vector<T> values(element_count(shape(dataset)));
+    const Shape dims = shape(dataset);
+    require_stored(dataset, 0, dims.empty() ? 1 : dims[0]);
+    std::vector<T> values(element_count(dims));
     read_raw(dataset, Type<T>::memory(), values.data(), values.size());
     return values;
   }
   /// Rows first_row .. first_row + row_count − 1 along the first dimension, into `values`
-  /// (row_count × the elements of one row).
+  /// (row_count × the elements of one row). Throws FileError if require_stored() does.
   template <class T>
   void read_rows(const std::string& dataset, hsize_t first_row, hsize_t row_count, T* values) const {
     read_rows_raw(dataset, Type<T>::memory(), first_row, row_count, values);
@@ -147,6 +150,13 @@ class File {
   void set_attribute(const std::string& owner, const std::string& name, T value) {
     set_attribute(owner, name, std::vector<T>{value});
   }
+
+  /// Throws FileError unless the file holds the values of rows first_row .. first_row + row_count − 1
+  /// of the dataset (the whole of a scalar one) as data written to it, not the fill values HDF5
+  /// makes up for storage never written, and uncompressed data fits in the file. A shape is a
+  /// number in a header, which any file may claim: checked before a read allocates, this bounds
+  /// the allocation by what the file holds (for compressed chunks, by their size when inflated).
+  void require_stored(const std::string& dataset, hsize_t first_row, hsize_t row_count) const;
 
   bool has_attribute(const std::string& owner, const std::string& name) const;
   std::string string_attribute(const std::string& owner, const std::string& name) const;

@@ -388,8 +388,27 @@ OutputReader::OutputReader(const std::string& path)
   const h5::File& file = *file_;
   format_version_ = checked_format_version(file);
   grid_ = read_grid(file);
-  frame_count_ = std::size_t(file.shape("/time").at(0));
-  grain_count_ = std::size_t(file.shape("/particles/diameter").at(0));
+  try {
+    validate(path, grid_);
+  } catch (const std::invalid_argument&) {
+    file.fail("/grid", "nx = " + std::to_string(grid_.nx) + ", ny = " + std::to_string(grid_.ny) +
+                           ", dx_m = " + std::to_string(grid_.dx_m) + ", dy_m = " + std::to_string(grid_.dy_m) +
+                           ": expected at least 1 x 1 nodes at finite spacings > 0");
+  }
+  const auto rows_of = [&](const std::string& name, std::size_t rank) {
+    const h5::Shape dims = file.shape(name);
+    if (dims.size() != rank) file.fail(name, "expected a " + std::to_string(rank) + "-D dataset");
+    return std::size_t(dims[0]);
+  };
+  frame_count_ = rows_of("/time", 1);
+  grain_count_ = rows_of("/particles/diameter", 1);
+  // Each frame's datasets are appended before its time (OutputFile::append_frame).
+  if (rows_of("/step", 1) < frame_count_) file.fail("/step", "fewer rows than /time has frames");
+  const h5::Shape rho = file.shape("/fields/solid_fraction");
+  if (rho.size() != 3 || rho[0] < frame_count_ || rho[1] != std::size_t(grid_.ny) || rho[2] != std::size_t(grid_.nx))
+    file.fail("/fields/solid_fraction", "expected (frames, ny, nx) = (at least " + std::to_string(frame_count_) + ", " +
+                                            std::to_string(grid_.ny) + ", " + std::to_string(grid_.nx) + ")");
+  file.require_stored("/fields/solid_fraction", 0, frame_count_);
 }
 
 OutputReader::~OutputReader() = default;

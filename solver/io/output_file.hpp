@@ -210,8 +210,10 @@ void replace_analysis(const std::string& path, ArrayRef<double> k_per_m, double 
 /// before it was opened.
 class OutputReader {
  public:
-  /// Throws FileError if the file cannot be opened, is not a grt-kokkos output file, or has a
-  /// format_version newer than this program's.
+  /// Throws FileError if the file cannot be opened, is not a grt-kokkos output file, has a
+  /// format_version newer than this program's, or a grid (at least 1 x 1 nodes, finite spacings
+  /// > 0), /time, /step, /particles/diameter and /fields/solid_fraction that do not fit each
+  /// other, or does not hold its frames' solid fraction (h5::File::require_stored).
   explicit OutputReader(const std::string& path);
   ~OutputReader();
   OutputReader(const OutputReader&) = delete;
