@@ -23,7 +23,8 @@ grt_add_test(test_solver test_grain_placement.cpp test_simulation.cpp)
 grt_add_test(test_kernels test_cell_binning.cpp test_node_grid.cpp test_closing_speed.cpp)
 grt_add_test(test_analysis test_analysis.cpp test_cadence.cpp test_onset.cpp)
 grt_add_test(test_ensemble test_ensemble.cpp)
-target_link_libraries(test_ensemble PRIVATE grt_app_ensemble)
+# The summary's test edits an output file through the HDF5 wrapper of solver/io.
+target_link_libraries(test_ensemble PRIVATE grt_app_ensemble HDF5::HDF5)
 grt_add_test(test_scene test_scene.cpp test_scene_files.cpp)
 # The shipped scenes and docs/scenes.md are read from the source tree.
 target_compile_definitions(test_scene PRIVATE GRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -10,8 +10,12 @@
 
 #include "apps/grt-kokkos/csv_text.hpp"
 #include "apps/grt-kokkos/ensemble_members.hpp"
+#include "apps/grt-kokkos/ensemble_summary.hpp"
 #include "apps/grt-kokkos/member_files.hpp"
 #include "solver/io/file_io.hpp"
+#include "solver/io/hdf5_io.hpp"
+#include "solver/io/output_file.hpp"
+#include "solver/scene/scene.hpp"
 #include "temporary_directory.hpp"
 
 namespace {
@@ -97,6 +101,42 @@ TEST(MemberFiles, FindTheLastCheckpointOfTheContinuationsAndRemoveStaleOnes) {
   files.remove_parts_from(1);
   EXPECT_EQ(files.parts(), 1);
   EXPECT_EQ(files.last_checkpointed_part(), 0);
+}
+
+TEST(EnsembleSummary, AMemberWhoseAnalysisSeriesDoNotMatchFailsNamingTheDataset) {
+  // Found by tests/fuzz (fuzz_output): a /analysis/mean_k_per_m shorter than /analysis/time_s
+  // was read past its end by the bands of the member's scene.
+  const grt::test::TemporaryDirectory dir;
+  grt::EnsembleOptions options;
+  options.seeds = {1};
+  options.directory = dir.file("");
+  const std::vector<grt::EnsembleMember> members = grt::ensemble_members(options);
+  const grt::MemberFiles files(options.directory, members.front().name);
+  {
+    grt::OutputSetup setup;
+    setup.run.scene_toml = grt::to_toml(grt::member_scene(members.front()));
+    setup.grid = {4, 3, 1e-3, 1e-3, 0.0, 0.0};
+    const std::vector<grt::Real> diameter_m(2, grt::Real(1e-4));
+    setup.grain_diameter_m = diameter_m;
+    setup.write_xdmf = false;
+    grt::OutputFile out(files.output(0), setup);
+    const std::vector<double> k_per_m(2, 1.0), heights_m(4, 1e-3), spectrum(2, 0.0);
+    out.start_analysis(k_per_m, 0.3);
+    for (int row = 0; row < 3; ++row) out.append_analysis({0.002 * row, row, heights_m, spectrum, 1.0, 2.0, 3.0});
+    out.close();
+    grt::h5::File file(files.output(0), grt::h5::File::Mode::read_write);
+    file.remove("/analysis/mean_k_per_m");
+    const std::vector<double> two_values{1.0, 1.0};
+    file.write<double>("/analysis/mean_k_per_m", two_values.data(), {2});
+    file.close();
+  }
+  grt::write_member_record(files.record(), {true, 0, 0.15, 1.0, 0, ""});
+  const grt::EnsembleSummary summary = grt::summarise_ensemble(members, options.directory);
+  ASSERT_EQ(summary.members.size(), 1u);
+  EXPECT_EQ(summary.members.front().status, grt::MemberStatus::failed);
+  EXPECT_NE(summary.members.front().error.find("/analysis/mean_k_per_m: expected 3 values"), std::string::npos)
+      << summary.members.front().error;
+  EXPECT_EQ(summary.scenes.front().members_ok, 0);
 }
 
 TEST(CsvText, QuotesAFieldWithCommasQuotesAndLineBreaks) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iterator>
+#include <map>
 #include <optional>
 
 #include "apps/grt-kokkos/analyze_command.hpp"
@@ -38,15 +39,30 @@ double step_wall_time_s(const OutputReader& reader) {
   return sum_s;
 }
 
+/// A series of /analysis, one value per analysed frame.
+std::vector<double> analysis_series(const OutputReader& reader, const std::string& name, std::size_t frames) {
+  std::vector<std::size_t> shape;
+  std::vector<double> values = reader.doubles(name, &shape);
+  if (shape.size() != 1 || shape[0] != frames)
+    throw FileError(reader.path() + ": " + name + ": expected " + std::to_string(frames) +
+                    " values, one per analysed frame of /analysis/time_s");
+  return values;
+}
+
 /// /analysis of the file if it has one, else the analysis of its frames.
 void read_analysis(const OutputReader& reader, MemberSeries& s) {
   if (reader.has_dataset("/analysis/mean_k_per_m")) {
-    s.time_s = reader.doubles("/analysis/time_s");
-    s.mean_k_per_m = reader.doubles("/analysis/mean_k_per_m");
-    s.sigma_k_per_m = reader.doubles("/analysis/sigma_k_per_m");
     std::vector<std::size_t> shape;
+    s.time_s = reader.doubles("/analysis/time_s", &shape);
+    const std::size_t frames = s.time_s.size();
+    if (shape.size() != 1) throw FileError(reader.path() + ": /analysis/time_s: expected a 1-D dataset");
+    s.mean_k_per_m = analysis_series(reader, "/analysis/mean_k_per_m", frames);
+    s.sigma_k_per_m = analysis_series(reader, "/analysis/sigma_k_per_m", frames);
     s.interface_height_m = reader.doubles("/analysis/interface_height_m", &shape);
-    s.columns = shape.size() == 2 ? shape[1] : 0;
+    if (shape.size() != 2 || shape[0] != frames)
+      throw FileError(reader.path() + ": /analysis/interface_height_m: expected (" + std::to_string(frames) +
+                      ", columns), one row per analysed frame");
+    s.columns = shape[1];
     return;
   }
   const OutputAnalysis a = analyze_output(reader.path(), std::nullopt);
@@ -150,15 +166,14 @@ MemberSummary summarise_member(const EnsembleMember& m, const std::string& direc
   return s;
 }
 
-using InstantRows = std::vector<std::ptrdiff_t>;  // rows_at_instants (solver/io/cadence.hpp)
+using InstantRows = std::map<std::size_t, std::size_t>;  // rows_at_instants (solver/io/cadence.hpp)
 
 /// The instants k at which every one of `members` has an analysed frame.
 std::vector<std::size_t> common_instants(const std::vector<InstantRows>& members) {
   std::vector<std::size_t> instants;
   if (members.empty()) return instants;
-  const auto has = [](const InstantRows& rows, std::size_t k) { return k < rows.size() && rows[k] >= 0; };
-  for (std::size_t k = 0; k < members.front().size(); ++k)
-    if (std::all_of(members.begin(), members.end(), [&](const InstantRows& m) { return has(m, k); }))
+  for (const auto& [k, row] : members.front())
+    if (std::all_of(members.begin(), members.end(), [k = k](const InstantRows& m) { return m.count(k) > 0; }))
       instants.push_back(k);
   return instants;
 }
@@ -193,8 +208,8 @@ void add_bands(SceneSummary& scene, const std::vector<const MemberSummary*>& ok,
     scene.time_s.push_back(double(k) * interval_s);
     std::vector<double> mean_k, sigma_k;
     for (std::size_t i = 0; i < ok.size(); ++i) {
-      mean_k.push_back(ok[i]->mean_k_per_m[std::size_t(rows[i][k])]);
-      sigma_k.push_back(ok[i]->sigma_k_per_m[std::size_t(rows[i][k])]);
+      mean_k.push_back(ok[i]->mean_k_per_m[rows[i].at(k)]);
+      sigma_k.push_back(ok[i]->sigma_k_per_m[rows[i].at(k)]);
     }
     append_spread(scene.mean_k_per_m, mean_k);
     append_spread(scene.sigma_k_per_m, sigma_k);

@@ -5,6 +5,7 @@
 // runs once their adaptive steps part (two seeds of a scene, say).
 
 #include <cstddef>
+#include <map>
 #include <vector>
 
 namespace grt {
@@ -23,10 +24,12 @@ class Cadence {
   double next_s_ = 0.0;
 };
 
-/// For each instant k·interval_s up to the last of time_s (increasing), the row taken for it: the
-/// first whose time is at or after k·interval_s and before (k + 1)·interval_s, or -1 if none is.
-/// A row after the first of its instant (an interrupted run's continuation analyses the state it
-/// starts from, off the cadence) is taken for none.
-std::vector<std::ptrdiff_t> rows_at_instants(const std::vector<double>& time_s, double interval_s);
+/// The instants k (of k·interval_s) at which time_s has a row, each with the row taken for it:
+/// the first whose time is at or after k·interval_s and before (k + 1)·interval_s. A row after
+/// the first of its instant (an interrupted run's continuation analyses the state it starts from,
+/// off the cadence) is taken for none, and so is one whose time no run has: not finite, negative,
+/// or 2^53 intervals or more (where instants are no longer whole numbers of a double). As many
+/// entries as rows at most, whatever the times.
+std::map<std::size_t, std::size_t> rows_at_instants(const std::vector<double>& time_s, double interval_s);
 
 }  // namespace grt
