@@ -2,8 +2,9 @@
 // fuzz_output): most mutations change what the file holds, through the HDF5 library, so that
 // the result is a well-formed file that gets past HDF5 to the reader's own checks: an
 // attribute's value, type or length, a scene text edited as text, one value of a dataset, its
-// shape or its type, an attribute or a link removed. One in eight, and every input HDF5 cannot
-// open, gets libFuzzer's byte mutations instead, for the files HDF5 itself must refuse.
+// shape or its type, an attribute or a link removed. One in sixteen, and every input HDF5 cannot
+// open, gets libFuzzer's byte mutations instead, for the files HDF5 itself must refuse (few: on
+// those, HDF5 1.10.8 often hangs for good in its global heap, which costs the -timeout each).
 // Only in the libFuzzer build (LLVMFuzzerMutate is libFuzzer's).
 
 #include <hdf5.h>
@@ -268,7 +269,7 @@ std::vector<char> mutated_file(const std::uint8_t* data, std::size_t size, std::
 extern "C" std::size_t LLVMFuzzerCustomMutator(std::uint8_t* data, std::size_t size, std::size_t max_size,
                                                unsigned int seed) {
   Random rng(seed);
-  if (rng() % 8 != 0) {
+  if (rng() % 16 != 0) {
     const std::vector<char> image = mutated_file(data, size, max_size, rng);
     if (!image.empty()) {
       std::memcpy(data, image.data(), image.size());
