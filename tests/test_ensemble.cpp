@@ -85,6 +85,12 @@ TEST(MemberRecord, ReadsBackWhatWasWrittenWithTheErrorOnOneLine) {
   EXPECT_FALSE(grt::read_member_record(dir.file("none.member")).has_value());
   touch(dir.file("bad.member"));
   EXPECT_THROW(grt::read_member_record(dir.file("bad.member")), grt::FileError);
+  // An int that a double does not hold was an undefined cast.
+  for (const std::string exit_code : {"1e300", "nan", "2.5", "-3e9"}) {
+    std::ofstream(dir.file("huge.member"))
+        << "status = ok\nexit_code = " << exit_code << "\nend_time_s = 0.1\nwall_time_s = 1\nrank = 0\nerror = \n";
+    EXPECT_THROW(grt::read_member_record(dir.file("huge.member")), grt::FileError) << exit_code;
+  }
 }
 
 TEST(MemberFiles, FindTheLastCheckpointOfTheContinuationsAndRemoveStaleOnes) {

@@ -1,7 +1,9 @@
 #include "apps/grt-kokkos/member_files.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -28,6 +30,15 @@ double number_of(const std::map<std::string, std::string>& values, const std::st
   } catch (const std::exception&) {
     throw FileError(path + ": " + key + " = " + found->second + " is not a number");
   }
+}
+
+/// number_of, which must be an int: casting another double to int is undefined.
+int integer_of(const std::map<std::string, std::string>& values, const std::string& key, const std::string& path) {
+  const double value = number_of(values, key, path);
+  if (!(value >= std::numeric_limits<int>::min() && value <= std::numeric_limits<int>::max()) ||
+      value != std::floor(value))
+    throw FileError(path + ": " + key + " = " + values.at(key) + " is not an integer");
+  return int(value);
 }
 
 }  // namespace
@@ -88,10 +99,10 @@ std::optional<MemberRecord> read_member_record(const std::string& path) {
   }
   MemberRecord r;
   r.ok = values["status"] == "ok";
-  r.exit_code = int(number_of(values, "exit_code", path));
+  r.exit_code = integer_of(values, "exit_code", path);
   r.end_time_s = number_of(values, "end_time_s", path);
   r.wall_time_s = number_of(values, "wall_time_s", path);
-  r.rank = int(number_of(values, "rank", path));
+  r.rank = integer_of(values, "rank", path);
   r.error = values["error"];
   return r;
 }
