@@ -2,7 +2,7 @@
 # Installs what grt-kokkos needs on Debian 12 and provides a Kokkos with the OpenMP backend.
 # Idempotent: a second run checks and returns in seconds. Run as root (or with sudo available).
 #
-# Usage: scripts/setup.sh [--cuda] [--paraview]
+# Usage: scripts/setup.sh [--cuda] [--paraview] [--fuzz]
 #   (no option)  Kokkos 3.4.1 with OpenMP + Serial, built from Debian's trilinos source package
 #                (or from KOKKOS_SOURCE_DIR) into GRT_KOKKOS_PREFIX or /opt/grt-kokkos/kokkos-3.4.1
 #   --cuda       Kokkos with CUDA + Serial, built from KOKKOS_SOURCE_DIR (required) with the CUDA
@@ -17,6 +17,8 @@
 #                Kokkos_ROOT=<prefix> or GRT_KOKKOS_PREFIX=<prefix> when configuring grt-kokkos.
 #   --paraview   also install ParaView and its Python (Debian's paraview, python3-paraview; about
 #                830 MB here), for pvpython and the test paraview_readers, which is skipped without it
+#   --fuzz       also install clang 14 with its sanitizer and libFuzzer runtimes (clang-14,
+#                libclang-rt-14-dev, libfuzzer-14-dev), for the fuzz preset (docs/fuzzing.md)
 #
 # Environment:
 #   Kokkos_ROOT        use this Kokkos install (must have OpenMP or CUDA enabled; not with --cuda)
@@ -31,10 +33,12 @@ set -euo pipefail
 
 CUDA_MODE=0
 PARAVIEW=0
+FUZZ=0
 for arg in "$@"; do
   case $arg in
     --cuda) CUDA_MODE=1 ;;
     --paraview) PARAVIEW=1 ;;
+    --fuzz) FUZZ=1 ;;
     -h | --help)
       sed -n '2,/^set -euo/{/^set -euo/d;s/^# \{0,1\}//;p}' "$0"
       exit 0
@@ -55,6 +59,8 @@ PACKAGES=(g++ cmake ninja-build git pkg-config xz-utils
   libgtest-dev libbenchmark-dev libtomlplusplus-dev libcli11-dev libopenmpi-dev openmpi-bin
   clang-format python3-numpy python3-matplotlib python3-h5py)
 ((PARAVIEW)) && PACKAGES+=(paraview python3-paraview)
+# libclang-rt-14-dev holds the ASan, UBSan and libFuzzer runtimes; clang-14 only recommends it.
+((FUZZ)) && PACKAGES+=(clang-14 libclang-rt-14-dev libfuzzer-14-dev)
 KOKKOS_VERSION=3.4.1
 CACHE_DIR=${GRT_CACHE_DIR:-/var/cache/grt-kokkos}
 PREFIX=${GRT_KOKKOS_PREFIX:-/opt/grt-kokkos/kokkos-$KOKKOS_VERSION} # --cuda: set in provide_cuda_kokkos
