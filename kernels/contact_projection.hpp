@@ -14,13 +14,13 @@
 // it. Without that bound the separation rate r |g_c| / Δt a contact asks for grows as the step
 // shrinks, and along a column of overlapping grains the rates add up: a packing landing at
 // 1 m/s rebounded at 6 m/s, kinetic energy that perfectly inelastic contacts cannot give
-// (docs/validation.md §5.4); bounded, an overlap's recovery gives at most that speed.
+// (docs/performance.md); bounded, an overlap's recovery gives at most that speed.
 // An overlap of at most overlap_slop_m is held instead (g_c⁺ = 0: it may not deepen, and is not
 // pushed out), and of a deeper one only the part beyond the slop is recovered, as Box2D's linear
 // slop and ODE's and Bullet's allowed penetration do. The contacts of a resting pile that the
 // solve's own residual leaves overlapping by a little then ask for no separation speed; in the
 // dry pile such requests, different at every contact and every step, kept the solves going, and
-// without them a step takes a fifth fewer iterations there (docs/validation.md §5.8).
+// without them a step takes a fifth fewer iterations there (docs/performance.md).
 //
 // The sweeps update one contact at a time as λ_c ← max(0, λ_c − ω r_c / w_c), w_c = 1/m_i +
 // 1/m_j, which with ω = 1 makes r_c = 0 exactly for that contact (or releases it); ω is a
@@ -120,6 +120,9 @@ struct ProjectionReport {
   double relative_impulse_change = 0.0;  ///< of the last sweep (a diagnostic)
   double max_gap_violation_m = 0.0;      ///< largest max(0, −(g⁺ + Δt·u)) after the solve
   bool converged = false;                ///< the residual reached the tolerance
+  /// The work of the solve in applications of the Delassus operator: a pass over the contacts
+  /// and a gather over the grains count half each (a sweep of either kind is one).
+  double products = 0.0;
 };
 
 /// Whether a solve goes on after an iteration that left `report`: not once converged or
@@ -378,6 +381,7 @@ SweepChange gauss_seidel_sweep(const ProjectionWorkspace<Mem>& workspace, const 
 /// Enters a sweep's maxima into the report; whether to sweep again.
 inline bool record_sweep(ProjectionReport& report, const SweepChange& change, const ProjectionSettings& settings) {
   ++report.iterations;
+  report.products += 1.0;
   report.residual_m = change.largest_correction_mps * settings.dt_s;
   report.relative_impulse_change = change.relative();
   report.converged = report.residual_m <= settings.residual_tolerance_m;
@@ -493,8 +497,10 @@ ProjectionReport project_contacts(const Contacts<typename ExecSpace::memory_spac
   if (gauss_seidel) {
     detail::colour_order<ExecSpace>(contacts, workspace.colouring, workspace.ordered, impulse_Ns, false);
     apply_impulses<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns, velocity_mps);
+    report.products += 0.5;
   }
   report.max_gap_violation_m = detail::max_gap_violation_m<ExecSpace>(contacts, velocity_mps, settings);
+  report.products += 1.0;  // the first gather and the violation's pass
   return report;
 }
 

@@ -3,7 +3,7 @@ include(GoogleTest)
 
 # One test binary per area keeps rebuilds small; all share the Kokkos-initialising main.
 add_library(grt_test_main STATIC test_main.cpp)
-target_link_libraries(grt_test_main PUBLIC grt_model grt_app_host grt_app_device GTest::gtest)
+target_link_libraries(grt_test_main PUBLIC grt_model grt_run grt_app_host grt_app_device GTest::gtest)
 target_include_directories(grt_test_main PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 
 # Two OpenMP threads bound to two cores, as on the CI machine.
@@ -19,7 +19,7 @@ function(grt_add_test name)
 endfunction()
 
 grt_add_test(test_harness test_harness.cpp test_reductions.cpp test_progress.cpp)
-grt_add_test(test_solver test_grain_placement.cpp test_simulation.cpp)
+grt_add_test(test_solver test_grain_placement.cpp test_simulation.cpp test_contact_problem.cpp)
 grt_add_test(test_kernels test_cell_binning.cpp test_node_grid.cpp test_closing_speed.cpp)
 grt_add_test(test_analysis test_analysis.cpp test_cadence.cpp test_onset.cpp)
 grt_add_test(test_ensemble test_ensemble.cpp)
@@ -40,7 +40,7 @@ target_link_libraries(test_pressure PRIVATE grt_test_sparse_cholesky)
 
 # Output files are also checked by an independent reader (h5py); those checks skip without it.
 set(GRT_TEST_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python 3 with numpy and h5py for the output tests")
-grt_add_test(test_output test_output.cpp test_analyze.cpp test_snapshot_checks.cpp)
+grt_add_test(test_output test_output.cpp test_analyze.cpp test_snapshot_checks.cpp test_scene_run.cpp)
 # The tests read and corrupt files through the HDF5 wrapper of solver/io and the HDF5 C API.
 find_package(HDF5 REQUIRED COMPONENTS C)
 target_link_libraries(test_output PRIVATE HDF5::HDF5)
@@ -92,6 +92,18 @@ set_tests_properties(ensemble_sequential PROPERTIES ENVIRONMENT "${GRT_TEST_ENVI
 # scripts/collapse_report.py on a summary with one size off the others' band at known times.
 add_test(NAME collapse_report COMMAND ${GRT_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/collapse_report_check.py
                                       ${CMAKE_CURRENT_BINARY_DIR}/collapse-report)
+
+# scripts/movie.py (tests/movie_check.py): GIFs of a synthetic run and of the tiny run with its
+# grains, an MP4 where ffmpeg is installed, and the files it refuses.
+add_test(NAME movie COMMAND ${GRT_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/movie_check.py
+                            ${CMAKE_CURRENT_BINARY_DIR}/movie ${GRT_TINY_RUN}/run.h5)
+set_tests_properties(movie PROPERTIES FIXTURES_REQUIRED tiny_run)
+
+# Every command line of README.md and docs/*.md runs as written, or, where that is too expensive
+# (tests/docs_commands.py's allow-list), is accepted by its program's --help.
+add_test(NAME docs_commands COMMAND ${GRT_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs_commands.py
+                                    ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(docs_commands PROPERTIES ENVIRONMENT "${GRT_TEST_ENVIRONMENT}")
 
 # The readers' fuzz targets, each fed its corpus (tests/fuzz/corpus, docs/fuzzing.md).
 add_subdirectory(fuzz)
