@@ -53,6 +53,7 @@ EXPENSIVE = [
     (r"scripts/(scale_series|convergence)\.py", "a study of many runs: minutes to hours"),
     (r"scripts/setup\.sh", "installs Debian packages and builds Kokkos: it changes the machine"),
     (r"scripts/gpu-check\.sh", "builds a CUDA Kokkos and the project, and needs a GPU"),
+    (r"scripts/fuzz-(campaign|triage)\.sh", "needs the fuzz preset's build (clang 14); a campaign takes an hour"),
     (r"^(cmake|ctest)\b", "builds the project or runs the whole suite, which this test is part of"),
     (r"build/[^/ ]+/tests/", "a test binary of the suite, which runs it"),
 ]
