@@ -250,6 +250,58 @@ void File::write_raw(const std::string& dataset, hid_t memory_type, hid_t file_t
   check(set.close(), dataset, "cannot close dataset");
 }
 
+namespace {
+
+/// Compact or contiguous data: stored in full (`bytes` of it), within the file's size.
+void require_stored_whole(const File& file, hid_t set, const std::string& dataset, hsize_t bytes) {
+  hsize_t file_bytes = 0;
+  file.check(H5Fget_filesize(file.id(), &file_bytes), dataset, "cannot get the file size");
+  const hsize_t stored = H5Dget_storage_size(set);
+  if (stored < bytes || bytes > file_bytes)
+    file.fail(dataset, "the file does not hold its values (" + std::to_string(stored) + " bytes stored of " +
+                           std::to_string(bytes) + ", in a file of " + std::to_string(file_bytes) + ")");
+}
+
+/// Chunked data: every chunk of the selection (`start`, `count`) stored. There are at most as
+/// many as are stored in all, so the walk is bounded by the file's size.
+void require_chunks_stored(const File& file, hid_t set, hid_t properties, const std::string& dataset,
+                           const Shape& start, const Shape& count) {
+  const std::size_t rank = start.size();
+  Shape chunk(rank);
+  if (H5Pget_chunk(properties, int(rank), chunk.data()) != int(rank) ||
+      std::find(chunk.begin(), chunk.end(), hsize_t(0)) != chunk.end())
+    file.fail(dataset, "cannot get its chunks");
+  Shape first(rank), last(rank);
+  std::optional<hsize_t> touched = 1;
+  for (std::size_t d = 0; d < rank; ++d) {
+    first[d] = start[d] / chunk[d];
+    last[d] = (start[d] + count[d] - 1) / chunk[d];
+    if (touched) touched = product(*touched, last[d] - first[d] + 1);
+  }
+  Id space(file.check(H5Dget_space(set), dataset, "cannot get dataspace"), H5Sclose);
+  hsize_t stored = 0;
+  file.check(H5Dget_num_chunks(set, space.get(), &stored), dataset, "cannot count its chunks");
+  if (!touched || *touched > stored)
+    file.fail(dataset, "the file does not hold its values (" +
+                           (touched ? std::to_string(*touched) : std::string("too many")) + " chunks needed, " +
+                           std::to_string(stored) + " stored)");
+  Shape index = first, offset(rank);
+  for (hsize_t k = 0; k < *touched; ++k) {
+    for (std::size_t d = 0; d < rank; ++d) offset[d] = index[d] * chunk[d];
+    unsigned filters = 0;
+    haddr_t address = HADDR_UNDEF;
+    hsize_t size = 0;
+    if (H5Dget_chunk_info_by_coord(set, offset.data(), &filters, &address, &size) < 0 || address == HADDR_UNDEF)
+      file.fail(dataset, "the file does not hold its values (a chunk it needs was never written)");
+    for (std::size_t d = rank; d-- > 0;) {  // the next chunk, last dimension fastest
+      if (++index[d] <= last[d]) break;
+      index[d] = first[d];
+    }
+  }
+}
+
+}  // namespace
+
 void File::require_stored(const std::string& dataset, hsize_t first_row, hsize_t row_count) const {
   const Shape dims = shape(dataset);
   Shape start(dims.size(), 0), count = dims;  // the selection: its rows, or everything of a scalar
@@ -264,56 +316,12 @@ void File::require_stored(const std::string& dataset, hsize_t first_row, hsize_t
   }
   if (!bytes || !all_bytes) fail(dataset, "its shape holds more values than can be counted");
   if (*bytes == 0) return;
-  const auto short_of = [&](const std::string& what) {
-    fail(dataset, "the file does not hold its values (" + what + ")");
-  };
   switch (H5Pget_layout(properties.get())) {
     case H5D_COMPACT:
-    case H5D_CONTIGUOUS: {
-      hsize_t file_bytes = 0;
-      check(H5Fget_filesize(id(), &file_bytes), dataset, "cannot get the file size");
-      const hsize_t stored = H5Dget_storage_size(set.get());
-      if (stored < *all_bytes || *all_bytes > file_bytes)
-        short_of(std::to_string(stored) + " bytes stored of " + std::to_string(*all_bytes) + ", in a file of " +
-                 std::to_string(file_bytes));
-      return;
-    }
-    case H5D_CHUNKED: {
-      Shape chunk(dims.size());
-      if (H5Pget_chunk(properties.get(), int(chunk.size()), chunk.data()) != int(dims.size()) ||
-          std::find(chunk.begin(), chunk.end(), hsize_t(0)) != chunk.end())
-        fail(dataset, "cannot get its chunks");
-      // Every chunk the selection touches must be stored; there are at most as many as are stored
-      // in all, so the walk is bounded by the file's size.
-      Shape first(dims.size()), last(dims.size());
-      std::optional<hsize_t> touched = 1;
-      for (std::size_t d = 0; d < dims.size(); ++d) {
-        first[d] = start[d] / chunk[d];
-        last[d] = (start[d] + count[d] - 1) / chunk[d];
-        if (touched) touched = product(*touched, last[d] - first[d] + 1);
-      }
-      Id space(check(H5Dget_space(set.get()), dataset, "cannot get dataspace"), H5Sclose);
-      hsize_t stored = 0;
-      check(H5Dget_num_chunks(set.get(), space.get(), &stored), dataset, "cannot count its chunks");
-      if (!touched || *touched > stored)
-        short_of((touched ? std::to_string(*touched) : std::string("too many")) + " chunks needed, " +
-                 std::to_string(stored) + " stored");
-      Shape index = first, offset(dims.size());
-      for (hsize_t k = 0; k < *touched; ++k) {
-        for (std::size_t d = 0; d < dims.size(); ++d) offset[d] = index[d] * chunk[d];
-        unsigned filters = 0;
-        haddr_t address = HADDR_UNDEF;
-        hsize_t size = 0;
-        if (H5Dget_chunk_info_by_coord(set.get(), offset.data(), &filters, &address, &size) < 0 ||
-            address == HADDR_UNDEF)
-          short_of("a chunk it needs was never written");
-        for (std::size_t d = dims.size(); d-- > 0;) {  // the next chunk, last dimension fastest
-          if (++index[d] <= last[d]) break;
-          index[d] = first[d];
-        }
-      }
-      return;
-    }
+    case H5D_CONTIGUOUS:
+      return require_stored_whole(*this, set.get(), dataset, *all_bytes);
+    case H5D_CHUNKED:
+      return require_chunks_stored(*this, set.get(), properties.get(), dataset, start, count);
     default:
       fail(dataset, "is not stored in this file (a virtual dataset?)");
   }

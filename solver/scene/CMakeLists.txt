@@ -24,7 +24,7 @@ else()
   set(grt_toml_lib tomlplusplus::tomlplusplus)
 endif()
 grt_add_layer(grt_scene FOLDER solver/scene HOST_ONLY
-  SOURCES scene.cpp scene_parse.cpp "${GRT_DEFAULT_SCENE_CPP}"
+  SOURCES scene.cpp scene_parse.cpp toml_unreadable_character.cpp "${GRT_DEFAULT_SCENE_CPP}"
   USES grt_kernel_types
   PRIVATE_LIBS ${grt_toml_lib})
 if(GRT_BUILD_FUZZERS)

@@ -4,9 +4,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -15,6 +13,7 @@
 
 #include "solver/scene/scene.hpp"
 #include "solver/scene/scene_fields.hpp"
+#include "solver/scene/toml_unreadable_character.hpp"
 
 namespace grt {
 
@@ -104,142 +103,6 @@ std::string allowed_names(std::string_view name, const std::vector<std::string_v
                      "unknown table [" + std::string(section) + "]; " + allowed_names(section, known));
   throw SceneError(at, std::string(key),
                    "unknown key; in [" + std::string(section) + "] " + allowed_names(name, names_in(section)));
-}
-
-/// A character of a TOML text that toml++ 3.3 cannot read, and where it is (1-based).
-struct UnreadableCharacter {
-  std::size_t line = 1, column = 1;
-  std::string problem;
-};
-
-/// "U+00B5" for the UTF-8 sequence at text[at], or "byte 0xC3" if there is none.
-std::string code_point_at(std::string_view text, std::size_t at) {
-  const auto byte = [&](std::size_t k) { return k < text.size() ? unsigned(static_cast<unsigned char>(text[k])) : 0u; };
-  const unsigned lead = byte(at);
-  const std::size_t length = lead >= 0xF0 ? 4 : lead >= 0xE0 ? 3 : 2;
-  unsigned code = lead & (0x7Fu >> length);
-  bool valid = lead >= 0xC2 && lead <= 0xF4;
-  for (std::size_t k = 1; k < length; ++k) {
-    valid = valid && (byte(at + k) & 0xC0u) == 0x80u;
-    code = (code << 6) | (byte(at + k) & 0x3Fu);
-  }
-  char out[16];
-  std::snprintf(out, sizeof out, valid ? "U+%04X" : "byte 0x%02X", valid ? code : lead);
-  return out;
-}
-
-/// The first character toml++ 3.3 would test for being whitespace although it is not ASCII. Its
-/// test is undefined behaviour (unreachable code) for many of them: U+00A1 to U+0499, among them
-/// µ, °, ² and Greek letters, and two more ranges (found by tests/fuzz, fuzz_scene_toml). It
-/// tests every character outside strings and comments, where TOML allows no such character, and
-/// in a multi-line basic string the one right after a backslash and the first after a
-/// line-ending backslash. A string starts where a key or a value does: a quote within a value
-/// (`0'a'`, `1."a"`, `0["a"]`) is read as part of it, to the value's end.
-std::optional<UnreadableCharacter> character_toml_cannot_read(std::string_view text) {
-  enum class In { structure, comment, basic_string, literal_string, multi_line_basic, multi_line_literal };
-  enum class Frame { top, header, array, inline_table };  // what the structure is in
-  In in = In::structure;
-  std::vector<Frame> frames{Frame::top};
-  bool key = true;        // a key comes next, or is being read (else a value)
-  bool in_token = false;  // a key, a value or a string is being read, or has just ended
-  UnreadableCharacter at;
-  at.column = 0;                                                // characters of the line before i
-  std::size_t i = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;  // a byte order mark, which toml++ skips
-  const auto advance = [&](std::size_t bytes) {
-    for (const std::size_t end = std::min(i + bytes, text.size()); i < end; ++i) {
-      if (text[i] == '\n')
-        at.line += 1, at.column = 0;
-      else if ((static_cast<unsigned char>(text[i]) & 0xC0u) != 0x80u)
-        at.column += 1;
-    }
-  };
-  const auto ascii_at = [&](std::size_t k) {
-    return k >= text.size() || (static_cast<unsigned char>(text[k]) & 0x80u) == 0;
-  };
-  const auto quotes = [&](char quote) {  // the run of `quote` at i, of which a closing delimiter takes up to 5
-    std::size_t run = 0;
-    while (i + run < text.size() && text[i + run] == quote) ++run;
-    return run;
-  };
-  const auto refuse = [&](const std::string& where) {
-    at.column += 1;  // the character at i
-    at.problem = "a character outside ASCII (" + code_point_at(text, i) + ") " + where;
-    return at;
-  };
-  const auto ends_token = [&](char c) {  // toml++'s value terminators; a bare key's end
-    if (key) return !(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-');
-    return std::string_view(" \t\r\n]},#").find(c) != std::string_view::npos;
-  };
-  while (i < text.size()) {
-    const char c = text[i];
-    switch (in) {
-      case In::structure:
-        if (!ascii_at(i)) return refuse("outside a string or a comment, where TOML allows none");
-        if (in_token && !ends_token(c)) break;  // quotes included
-        in_token = false;
-        if (c == '#') {
-          in = In::comment;
-        } else if (c == '"' || c == '\'') {
-          const bool multi_line = quotes(c) >= 3;
-          in = c == '"' ? (multi_line ? In::multi_line_basic : In::basic_string)
-                        : (multi_line ? In::multi_line_literal : In::literal_string);
-          in_token = true;  // the string, once closed
-          advance(multi_line ? 3 : 1);
-          continue;
-        } else if (c == '\n') {
-          if (frames.back() == Frame::header) frames.pop_back();
-          if (frames.back() == Frame::top) key = true;
-        } else if (c == '=' && key && frames.back() != Frame::header) {
-          key = false;
-        } else if (c == '[' && (!key || frames.back() != Frame::array)) {
-          if (key && frames.back() == Frame::top) frames.push_back(Frame::header);  // [table] or [[array of tables]]
-          if (!key) frames.push_back(Frame::array);
-        } else if (c == '{' && !key) {
-          frames.push_back(Frame::inline_table), key = true;
-        } else if ((c == ']' && frames.back() == Frame::array) || (c == '}' && frames.back() == Frame::inline_table)) {
-          frames.pop_back(), key = false, in_token = true;  // the array or table, a value
-        } else if (c == ',' && frames.back() == Frame::inline_table) {
-          key = true;
-        } else if (std::string_view(" \t\r.,]").find(c) == std::string_view::npos) {
-          in_token = true;
-        }
-        break;
-      case In::comment:
-        if (c == '\n') {
-          in = In::structure;  // the line break, there
-          continue;
-        }
-        break;
-      case In::basic_string:
-      case In::literal_string:
-        if (c == '\n') {  // an unclosed string, which toml++ refuses here
-          in = In::structure;
-          continue;
-        }
-        if (c == (in == In::basic_string ? '"' : '\'')) in = In::structure;
-        if (c == '\\' && in == In::basic_string) advance(1);  // the escaped character is part of the string
-        break;
-      case In::multi_line_literal:
-      case In::multi_line_basic: {
-        const char quote = in == In::multi_line_basic ? '"' : '\'';
-        if (c == quote && quotes(quote) >= 3) {
-          advance(std::min<std::size_t>(quotes(quote), 5));
-          in = In::structure;
-          continue;
-        }
-        if (c != '\\' || in == In::multi_line_literal) break;
-        advance(1);
-        if (!ascii_at(i)) return refuse("right after a backslash in a multi-line string, which toml++ 3.3 cannot read");
-        if (i < text.size() && text.find_first_of(" \t\r\n", i) != i) break;  // an escape: \" or \n, say
-        while (i < text.size() && text.find_first_of(" \t\r\n", i) == i) advance(1);
-        if (!ascii_at(i))
-          return refuse("first after a line-ending backslash in a multi-line string, which toml++ 3.3 cannot read");
-        continue;
-      }
-    }
-    advance(1);
-  }
-  return std::nullopt;
 }
 
 toml::table parse_document(std::string_view text, std::string_view source_name) {
