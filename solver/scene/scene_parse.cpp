@@ -7,11 +7,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <type_traits>
 
 #include "solver/scene/scene.hpp"
 #include "solver/scene/scene_fields.hpp"
+#include "solver/scene/toml_unreadable_character.hpp"
 
 namespace grt {
 
@@ -104,6 +106,10 @@ std::string allowed_names(std::string_view name, const std::vector<std::string_v
 }
 
 toml::table parse_document(std::string_view text, std::string_view source_name) {
+  if (const auto unreadable = character_toml_cannot_read(text))
+    throw SceneError(
+        std::string(source_name) + ":" + std::to_string(unreadable->line) + ":" + std::to_string(unreadable->column),
+        "", "not valid TOML: " + unreadable->problem);
   try {
     return toml::parse(text, source_name);
   } catch (const toml::parse_error& error) {
@@ -216,11 +222,26 @@ struct Reader<std::optional<T>> {
   static std::string expected() { return Reader<T>::expected(); }
 };
 
-/// The text of a value for messages: strings quoted, numbers as written.
+/// The text of a value for messages: strings quoted, numbers as written, arrays and tables value by
+/// value. Not toml++'s printing of arrays and tables: it estimates their width from log10 of each
+/// number cast to size_t, undefined behaviour for a number below 1 in magnitude (found by fuzzing).
 std::string shown(const toml::node& node) {
   if (const auto* v = node.as_string()) return "\"" + v->get() + "\"";
+  if (const auto* array = node.as_array()) {
+    std::string text = "[";
+    for (const toml::node& element : *array) text += (text.size() > 1 ? ", " : "") + shown(element);
+    return text + "]";
+  }
+  if (const auto* table = node.as_table()) {
+    std::string text = "{";
+    for (const auto& [name, value] : *table)
+      text += (text.size() > 1 ? ", " : " ") + std::string(name.str()) + " = " + shown(value);
+    return text + " }";
+  }
   std::ostringstream text;
-  node.visit([&](const auto& value) { text << value; });
+  node.visit([&](const auto& value) {
+    if constexpr (toml::is_value<decltype(value)>) text << value;
+  });
   return text.str();
 }
 
@@ -267,12 +288,17 @@ std::string trimmed(std::string_view text) {
 toml::table parse_override_value(const std::string& key, const std::string& value, const std::string& at) {
   const Expected expected = expected_of(key);
   std::string problem;
-  try {
-    toml::table parsed = toml::parse("value = " + value, at);
-    if (parsed.size() == 1) return parsed;
-    problem = "'" + value + "' is not a single TOML value";
-  } catch (const toml::parse_error& error) {
-    problem = "'" + value + "' is not a TOML value (" + std::string(error.description()) + ")";
+  const std::string text = "value = " + value;
+  if (const auto unreadable = character_toml_cannot_read(text)) {
+    problem = "'" + value + "' is not a TOML value (" + unreadable->problem + ")";
+  } else {
+    try {
+      toml::table parsed = toml::parse(text, at);
+      if (parsed.size() == 1) return parsed;
+      problem = "'" + value + "' is not a single TOML value";
+    } catch (const toml::parse_error& error) {
+      problem = "'" + value + "' is not a TOML value (" + std::string(error.description()) + ")";
+    }
   }
   if (!expected.takes_string) throw SceneError(at, key, problem + "; allowed: " + expected.description);
   toml::table bare;
