@@ -16,21 +16,10 @@
 #   GRT_FUZZ_BUILD  the fuzz preset's build folder (default build/fuzz)
 set -uo pipefail
 
-ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-usage() { sed -n '2,/^set -uo/{/^set -uo/d;s/^# \{0,1\}//;p}' "$0"; }
-case ${1:-} in
-  -h | --help) usage; exit 0 ;;
-  scene_toml | scene_set | snapshot | output) ;;
-  *) usage >&2; exit 2 ;;
-esac
-TARGET=$1
+. "$(dirname "${BASH_SOURCE[0]}")/fuzz-target.sh"
 SECONDS_TO_FUZZ=${2:-3600}
 shift $(($# < 2 ? $# : 2))
 [[ $SECONDS_TO_FUZZ =~ ^[0-9]+$ ]] || { echo "error: SECONDS must be a whole number, not '$SECONDS_TO_FUZZ'" >&2; exit 2; }
-
-BUILD=$(realpath -m "${GRT_FUZZ_BUILD:-$ROOT/build/fuzz}")
-FUZZER=$BUILD/tests/fuzz/fuzz_$TARGET
-[ -x "$FUZZER" ] || { echo "error: no $FUZZER: build it with cmake --workflow --preset fuzz (scripts/setup.sh --fuzz first)" >&2; exit 2; }
 FOUND=$ROOT/build/fuzz-corpus/$TARGET
 ARTIFACTS=$ROOT/build/fuzz-artifacts/$TARGET
 mkdir -p "$FOUND" "$ARTIFACTS" || exit 2

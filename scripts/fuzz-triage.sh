@@ -12,17 +12,7 @@
 #   GRT_FUZZ_BUILD  the fuzz preset's build folder (default build/fuzz)
 set -uo pipefail
 
-ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-usage() { sed -n '2,/^set -uo/{/^set -uo/d;s/^# \{0,1\}//;p}' "$0"; }
-case ${1:-} in
-  -h | --help) usage; exit 0 ;;
-  scene_toml | scene_set | snapshot | output) ;;
-  *) usage >&2; exit 2 ;;
-esac
-TARGET=$1
-BUILD=$(realpath -m "${GRT_FUZZ_BUILD:-$ROOT/build/fuzz}")
-FUZZER=$BUILD/tests/fuzz/fuzz_$TARGET
-[ -x "$FUZZER" ] || { echo "error: no $FUZZER: build it with cmake --workflow --preset fuzz" >&2; exit 2; }
+. "$(dirname "${BASH_SOURCE[0]}")/fuzz-target.sh"
 
 REPORT='ERROR: [A-Za-z]+: [a-z-]+|runtime error: .*|fuzz target: .*|terminate called .*|libFuzzer: (timeout|out-of-memory)|deadly signal'
 NOT_THE_CAUSE='libclang_rt|__asan|__sanitizer|__interceptor|malloc|calloc|realloc|strdup|operator new|fuzzer::|libc.so|in _start'
