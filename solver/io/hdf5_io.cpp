@@ -262,8 +262,9 @@ void require_stored_whole(const File& file, hid_t set, const std::string& datase
                            std::to_string(bytes) + ", in a file of " + std::to_string(file_bytes) + ")");
 }
 
-/// Chunked data: every chunk of the selection (`start`, `count`) stored. There are at most as
-/// many as are stored in all, so the walk is bounded by the file's size.
+/// Chunked data: every chunk of the selection (`start`, `count`) stored. Each lookup that
+/// succeeds is another stored chunk, so the walk ends within the chunks the file holds; they are
+/// counted (a pass over the chunk index) only for the message of a selection that needs more.
 void require_chunks_stored(const File& file, hid_t set, hid_t properties, const std::string& dataset,
                            const Shape& start, const Shape& count) {
   const std::size_t rank = start.size();
@@ -278,13 +279,17 @@ void require_chunks_stored(const File& file, hid_t set, hid_t properties, const 
     last[d] = (start[d] + count[d] - 1) / chunk[d];
     if (touched) touched = product(*touched, last[d] - first[d] + 1);
   }
-  Id space(file.check(H5Dget_space(set), dataset, "cannot get dataspace"), H5Sclose);
-  hsize_t stored = 0;
-  file.check(H5Dget_num_chunks(set, space.get(), &stored), dataset, "cannot count its chunks");
-  if (!touched || *touched > stored)
-    file.fail(dataset, "the file does not hold its values (" +
-                           (touched ? std::to_string(*touched) : std::string("too many")) + " chunks needed, " +
-                           std::to_string(stored) + " stored)");
+  const auto refuse_missing_chunks = [&] {  // always throws
+    Id space(file.check(H5Dget_space(set), dataset, "cannot get dataspace"), H5Sclose);
+    hsize_t stored = 0;
+    file.check(H5Dget_num_chunks(set, space.get(), &stored), dataset, "cannot count its chunks");
+    if (!touched || *touched > stored)
+      file.fail(dataset, "the file does not hold its values (" +
+                             (touched ? std::to_string(*touched) : std::string("too many")) + " chunks needed, " +
+                             std::to_string(stored) + " stored)");
+    file.fail(dataset, "the file does not hold its values (a chunk it needs was never written)");
+  };
+  if (!touched) refuse_missing_chunks();
   Shape index = first, offset(rank);
   for (hsize_t k = 0; k < *touched; ++k) {
     for (std::size_t d = 0; d < rank; ++d) offset[d] = index[d] * chunk[d];
@@ -292,7 +297,7 @@ void require_chunks_stored(const File& file, hid_t set, hid_t properties, const 
     haddr_t address = HADDR_UNDEF;
     hsize_t size = 0;
     if (H5Dget_chunk_info_by_coord(set, offset.data(), &filters, &address, &size) < 0 || address == HADDR_UNDEF)
-      file.fail(dataset, "the file does not hold its values (a chunk it needs was never written)");
+      refuse_missing_chunks();
     for (std::size_t d = rank; d-- > 0;) {  // the next chunk, last dimension fastest
       if (++index[d] <= last[d]) break;
       index[d] = first[d];
