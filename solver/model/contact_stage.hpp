@@ -28,6 +28,8 @@ struct ContactStageSettings {
 struct ContactMemory {
   std::vector<std::int64_t> key;
   std::vector<double> impulse_Ns;
+  /// The tangential impulse of each contact along t = (−n_y, n_x) (N·s); empty: frictionless.
+  std::vector<double> tangential_impulse_Ns;
   std::vector<int> colour;
 };
 

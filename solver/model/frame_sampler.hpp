@@ -17,11 +17,12 @@
 namespace grt {
 
 struct HostFrame {
-  std::vector<Real> solid_fraction;      ///< ny·nx
-  std::vector<Real> grain_velocity_mps;  ///< ny·nx·2, (u_x, u_y) per node
-  std::vector<double> pressure_Pa;       ///< ny·nx, absolute
-  std::vector<Real> position_m;          ///< N·2
-  std::vector<Real> velocity_mps;        ///< N·2
+  std::vector<Real> solid_fraction;          ///< ny·nx
+  std::vector<Real> grain_velocity_mps;      ///< ny·nx·2, (u_x, u_y) per node
+  std::vector<double> pressure_Pa;           ///< ny·nx, absolute
+  std::vector<Real> position_m;              ///< N·2
+  std::vector<Real> velocity_mps;            ///< N·2
+  std::vector<Real> angular_velocity_radps;  ///< N
 };
 
 template <class ExecSpace>

@@ -68,6 +68,8 @@ struct SimulationSnapshot {
   double last_dt_s = 0.0;  ///< the step that made the grains' last move (0 before any)
   double next_dt_s = 0.0;
   std::vector<Real> position_m, velocity_mps;  ///< N×2, row-major
+  /// N (rad/s, counter-clockwise); empty: every grain without spin (a run before friction)
+  std::vector<Real> angular_velocity_radps;
   std::vector<Real> diameter_m;
   /// The number of the grain in each of the simulation's slots, the order it keeps them in
   /// (grains.sort_interval_steps); empty: slot g holds grain g.

@@ -106,6 +106,8 @@ struct Scene {
     double max_recovery_speed_m_s = 0.01;       ///< the separation rate of an overlap's recovery at most
     double overlap_slop_d = 1e-3;               ///< an overlap up to this is held, not recovered
     double max_overlap_d = 0.2;                 ///< an overlap above this stops the run as failed
+    double friction = 0.0;                      ///< grain–grain Coulomb coefficient μ (0: frictionless)
+    double wall_friction = 0.0;                 ///< grain–wall Coulomb coefficient μ_w
   };
   struct Pressure {
     PressureMethod method = PressureMethod::mgcg;

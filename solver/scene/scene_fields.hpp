@@ -142,6 +142,8 @@ void for_each_field(Visitor&& visit) {
   GRT_SCENE_FIELD(contacts.max_recovery_speed_m_s, positive);
   GRT_SCENE_FIELD(contacts.overlap_slop_d, closed_unit);
   GRT_SCENE_FIELD(contacts.max_overlap_d, positive);
+  GRT_SCENE_FIELD(contacts.friction, non_negative);
+  GRT_SCENE_FIELD(contacts.wall_friction, non_negative);
 
   GRT_SCENE_FIELD(pressure.method);
   GRT_SCENE_FIELD(pressure.tolerance, open_unit);
