@@ -38,6 +38,13 @@
 // included), returning γ_k with v(γ_k) (APGD is not monotone: the last iterate, not the best).
 // Deterministic: the sums and maxima of a pass are taken over fixed blocks in a fixed order
 // (deterministic_fold); the gather is apply_impulses'.
+//
+// With friction (kernels/contact_friction.hpp) λ_c is (λ_n, λ_t) in the cone |λ_t| ≤ μ λ_n, the
+// gradient r_c is (r_n, u_t), the grains' state is (v, ω), D is diag(w_n, 3 w_n) per contact, and
+// the projection is onto the cone in that metric (project_onto_cone); the curvature adds
+// Σ_g I_g (Δω_g)², and the natural residual is Δt·max_c max(w_n |λ_n − p_n|, w_t |λ_t − p_t|),
+// p = Π(λ − D⁻¹ r): zero exactly at a solution, and without friction the measure above. The
+// same loop runs both; a frictionless solve takes the passes without the tangential parts.
 
 #include <Kokkos_Core.hpp>
 
@@ -46,6 +53,7 @@
 #include <utility>
 
 #include "kernels/contact_detection.hpp"
+#include "kernels/contact_friction.hpp"
 #include "kernels/contact_projection.hpp"
 #include "kernels/grains.hpp"
 #include "kernels/kokkos_compat.hpp"
@@ -81,6 +89,10 @@ struct ApgdWorkspace {
   Kokkos::View<double*, MemorySpace> residual_rate_mps, previous_residual_rate_mps;  ///< r(γ_k), r(γ_{k−1})
   Kokkos::View<detail::ApgdContactPass*, MemorySpace> contact_blocks;
   Kokkos::View<double*, MemorySpace> grain_blocks;
+  // With friction: the tangential impulses, spins and tangential rates of the same iterates.
+  ImpulseView<MemorySpace> previous_tangential, next_tangential;
+  typename Grains<MemorySpace>::Scalar previous_spin, next_spin;
+  Kokkos::View<double*, MemorySpace> tangential_rate_mps, previous_tangential_rate_mps;
 };
 
 namespace detail {
@@ -93,12 +105,24 @@ struct ApgdIterates {
   typename Grains<Mem>::Vector previous_velocity, velocity, next_velocity;
   Kokkos::View<double*, Mem> previous_rate, rate;
   double beta = 0.0;
+  // With friction (empty without): λ_t, ω and u_t of the same iterates.
+  ImpulseView<Mem> previous_tangential, tangential, next_tangential;
+  typename Grains<Mem>::Scalar previous_spin, spin, next_spin;
+  Kokkos::View<double*, Mem> previous_tangential_rate, tangential_rate;
   void advance() {
     std::swap(previous, current), std::swap(current, next);
     std::swap(previous_velocity, velocity), std::swap(velocity, next_velocity);
     std::swap(previous_rate, rate);
+    std::swap(previous_tangential, tangential), std::swap(tangential, next_tangential);
+    std::swap(previous_spin, spin), std::swap(spin, next_spin);
+    std::swap(previous_tangential_rate, tangential_rate);
   }
 };
+
+/// y = (1 + β) a − β b: the extrapolation of an iterate a from its predecessor b.
+KOKKOS_INLINE_FUNCTION double extrapolated(double beta, double current, double previous) {
+  return (1.0 + beta) * current - beta * previous;
+}
 
 /// The residual of γ_k (r(γ_k) into it.rate) and the projected step from y_k with 1/L, into
 /// it.next. it.previous_rate is read only if β ≠ 0 (it is unset in a solve's first pass).
@@ -159,6 +183,74 @@ double apgd_grain_pass(const Contacts<Mem>& contacts, const typename Grains<Mem>
       workspace.grain_blocks);
 }
 
+/// apgd_contact_pass with friction: (r_n, u_t) of γ_k into it.rate and it.tangential_rate, and
+/// the step from y_k projected onto each contact's cone.
+template <class ExecSpace, class Mem>
+ApgdContactPass apgd_frictional_contact_pass(const Contacts<Mem>& contacts, const ContactFriction<Mem>& friction,
+                                             const ApgdIterates<Mem>& it, double lipschitz,
+                                             ApgdWorkspace<Mem>& workspace) {
+  const auto k = contacts;
+  const auto f = friction;
+  const auto target_rate = workspace.target_rate_mps;
+  const auto it_ = it;
+  const double beta = it.beta, inv_lipschitz = 1.0 / lipschitz;
+  return deterministic_fold<ExecSpace>(
+      "grt::project_contacts::apgd_frictional_contacts", std::size_t(contacts.count),
+      KOKKOS_LAMBDA(const std::size_t c, ApgdContactPass& acc) {
+        const double w = double(k.inv_mass_sum_per_kg(c)), w_t = tangential_weight_ratio * w;
+        const double mu = friction_coefficient(f, k.second(c));
+        const double r = target_rate(c) + normal_velocity_mps(k, it_.velocity, int(c));
+        const double r_t = tangential_velocity_mps(k, f.diameter_m, it_.velocity, it_.spin, int(c));
+        it_.rate(c) = r, it_.tangential_rate(c) = r_t;
+        const double r_prev = beta != 0.0 ? it_.previous_rate(c) : r;
+        const double r_t_prev = beta != 0.0 ? it_.previous_tangential_rate(c) : r_t;
+        const double l = it_.current(c), l_prev = it_.previous(c);
+        const double l_t = it_.tangential(c), l_t_prev = it_.previous_tangential(c);
+        double p = l - r / w, p_t = l_t - r_t / w_t;  // the natural residual's projected step
+        project_onto_cone(mu, p, p_t);
+        acc.residual_mps = max_of(acc.residual_mps, max_of(abs_of(w * (l - p)), abs_of(w_t * (l_t - p_t))));
+        acc.largest_change = max_of(acc.largest_change, max_of(abs_of(l - l_prev), abs_of(l_t - l_t_prev)));
+        acc.largest_impulse = max_of(acc.largest_impulse, max_of(l, abs_of(l_t)));
+        const double y = extrapolated(beta, l, l_prev), y_t = extrapolated(beta, l_t, l_t_prev);
+        const double r_y = extrapolated(beta, r, r_prev), r_y_t = extrapolated(beta, r_t, r_t_prev);
+        double updated = y - r_y * inv_lipschitz / w, updated_t = y_t - r_y_t * inv_lipschitz / w_t;
+        project_onto_cone(mu, updated, updated_t);
+        it_.next(c) = updated, it_.next_tangential(c) = updated_t;
+        acc.step_norm += w * (updated - y) * (updated - y) + w_t * (updated_t - y_t) * (updated_t - y_t);
+        acc.restart_test += r_y * (updated - l) + r_y_t * (updated_t - l_t);
+      },
+      workspace.contact_blocks);
+}
+
+/// apgd_grain_pass with friction: v(γ_{k+1}) and ω(γ_{k+1}); the curvature with Σ I (Δω)².
+template <class ExecSpace, class Mem>
+double apgd_frictional_grain_pass(const Contacts<Mem>& contacts, const ContactFriction<Mem>& friction,
+                                  const typename Grains<Mem>::Scalar& inv_mass,
+                                  const typename Grains<Mem>::Vector& free_velocity, const ApgdIterates<Mem>& it,
+                                  ApgdWorkspace<Mem>& workspace) {
+  const auto k = contacts;
+  const auto f = friction;
+  const auto it_ = it;
+  const double beta = it.beta;
+  return deterministic_fold<ExecSpace>(
+      "grt::project_contacts::apgd_frictional_grains", free_velocity.extent(0),
+      KOKKOS_LAMBDA(const std::size_t g, double& acc) {
+        double px, py, torque;
+        gather_frictional_impulses(k, it_.next, it_.next_tangential, f.diameter_m, int(g), px, py, torque);
+        const double inv_m = double(inv_mass(g)), inv_inertia = inverse_inertia(inv_m, double(f.diameter_m(g)));
+        it_.next_velocity(g, 0) = Real(double(free_velocity(g, 0)) + inv_m * px);
+        it_.next_velocity(g, 1) = Real(double(free_velocity(g, 1)) + inv_m * py);
+        it_.next_spin(g) = Real(double(f.free_angular_velocity_radps(g)) + inv_inertia * torque);
+        const double dx =
+            double(it_.next_velocity(g, 0)) - extrapolated(beta, it_.velocity(g, 0), it_.previous_velocity(g, 0));
+        const double dy =
+            double(it_.next_velocity(g, 1)) - extrapolated(beta, it_.velocity(g, 1), it_.previous_velocity(g, 1));
+        const double dw = double(it_.next_spin(g)) - extrapolated(beta, it_.spin(g), it_.previous_spin(g));
+        acc += (dx * dx + dy * dy) / inv_m + dw * dw / inv_inertia;
+      },
+      workspace.grain_blocks);
+}
+
 template <class ExecSpace, class Mem>
 void apgd_target_rates(const Contacts<Mem>& contacts, const ProjectionSettings& settings,
                        ApgdWorkspace<Mem>& workspace) {
@@ -173,18 +265,24 @@ void apgd_target_rates(const Contacts<Mem>& contacts, const ProjectionSettings& 
 }
 
 /// The warm start λ scaled by the exact minimiser of f along it, α = −bᵀλ / λᵀAλ clipped to
-/// [0, 1] (bᵀλ over the contacts, λᵀAλ = Σ_g m_g |v_g(λ) − v*_g|² over the grains), with v(αλ) =
-/// v* + α (v(λ) − v*), which is affine in α and needs no gather. Returns α.
-template <class ExecSpace, class Mem>
-double scale_warm_start(const Contacts<Mem>& contacts, const typename Grains<Mem>::Scalar& inv_mass,
-                        const typename Grains<Mem>::Vector& free_velocity, const ImpulseView<Mem>& impulse,
-                        const typename Grains<Mem>::Vector& velocity, ApgdWorkspace<Mem>& workspace) {
+/// [0, 1] (bᵀλ over the contacts, λᵀAλ = Σ_g m_g |v_g(λ) − v*_g|² (+ I_g (ω_g(λ) − ω*_g)² with
+/// friction) over the grains), with v(αλ) = v* + α (v(λ) − v*), which is affine in α and needs no
+/// gather. Scaling keeps λ in its cones. Returns α.
+template <class ExecSpace, bool frictional, class Mem>
+double scale_warm_start(const Contacts<Mem>& contacts, const ContactFriction<Mem>& friction,
+                        const typename Grains<Mem>::Scalar& inv_mass, const typename Grains<Mem>::Vector& free_velocity,
+                        const ImpulseView<Mem>& impulse, const typename Grains<Mem>::Vector& velocity,
+                        ApgdWorkspace<Mem>& workspace) {
   const auto k = contacts;
+  const auto f = friction;
   const auto rate = workspace.target_rate_mps;
   const double push = deterministic_fold<ExecSpace>(
       "grt::project_contacts::apgd_warm_start_push", std::size_t(contacts.count),
       KOKKOS_LAMBDA(const std::size_t c, double& acc) {
         acc += impulse(c) * (rate(c) + normal_velocity_mps(k, free_velocity, int(c)));
+        if constexpr (frictional)
+          acc += f.tangential_impulse_Ns(c) *
+                 tangential_velocity_mps(k, f.diameter_m, free_velocity, f.free_angular_velocity_radps, int(c));
       },
       workspace.grain_blocks);
   const double curvature = deterministic_fold<ExecSpace>(
@@ -193,19 +291,30 @@ double scale_warm_start(const Contacts<Mem>& contacts, const typename Grains<Mem
         const double dx = double(velocity(g, 0)) - double(free_velocity(g, 0));
         const double dy = double(velocity(g, 1)) - double(free_velocity(g, 1));
         acc += (dx * dx + dy * dy) / double(inv_mass(g));
+        if constexpr (frictional) {
+          const double dw = double(f.angular_velocity_radps(g)) - double(f.free_angular_velocity_radps(g));
+          acc += dw * dw / inverse_inertia(double(inv_mass(g)), double(f.diameter_m(g)));
+        }
       },
       workspace.grain_blocks);
   if (!(curvature > 0.0) || push <= -curvature) return 1.0;  // no impulses, or the minimiser is at α ≥ 1
   const double alpha = push >= 0.0 ? 0.0 : -push / curvature;
   Kokkos::parallel_for(
       "grt::project_contacts::apgd_warm_start_scale", Kokkos::RangePolicy<ExecSpace>(0, contacts.count),
-      KOKKOS_LAMBDA(const int c) { impulse(c) *= alpha; });
+      KOKKOS_LAMBDA(const int c) {
+        impulse(c) *= alpha;
+        if constexpr (frictional) f.tangential_impulse_Ns(c) *= alpha;
+      });
   Kokkos::parallel_for(
       "grt::project_contacts::apgd_warm_start_velocity", Kokkos::RangePolicy<ExecSpace>(0, free_velocity.extent(0)),
       KOKKOS_LAMBDA(const int g) {
         for (int d = 0; d < 2; ++d)
           velocity(g, d) =
               Real(double(free_velocity(g, d)) + alpha * (double(velocity(g, d)) - double(free_velocity(g, d))));
+        if constexpr (frictional)
+          f.angular_velocity_radps(g) =
+              Real(double(f.free_angular_velocity_radps(g)) +
+                   alpha * (double(f.angular_velocity_radps(g)) - double(f.free_angular_velocity_radps(g))));
       });
   return alpha;
 }
@@ -223,57 +332,89 @@ void copy_rows(const View& to, const View& from, int n) {
 
 }  // namespace detail
 
-/// Solves for the impulses of `contacts` by APGD (in: the warm start, out: the solution; at
-/// least contacts.count entries) and writes v(λ) to `velocity_mps` (not the same View as
-/// `free_velocity_mps`). See the top of this header; the report is that of project_contacts,
-/// its iterations the passes over the contacts.
-template <class ExecSpace>
-ProjectionReport project_contacts_apgd(
-    const Contacts<typename ExecSpace::memory_space>& contacts,
-    const typename Grains<typename ExecSpace::memory_space>::Scalar& inv_mass_per_kg,
-    const typename Grains<typename ExecSpace::memory_space>::Vector& free_velocity_mps,
-    const ImpulseView<typename ExecSpace::memory_space>& impulse_Ns,
-    const typename Grains<typename ExecSpace::memory_space>::Vector& velocity_mps, const ProjectionSettings& settings,
-    ApgdWorkspace<typename ExecSpace::memory_space>& workspace) {
+namespace detail {
+
+/// The iterates of a solve over the workspace, γ_{−1} = γ_0 (no momentum yet), with the
+/// tangential impulses and spins if `frictional`.
+template <bool frictional, class Mem>
+ApgdIterates<Mem> first_iterates(const ImpulseView<Mem>& impulse, const typename Grains<Mem>::Vector& velocity,
+                                 const ContactFriction<Mem>& friction, int contact_count, int grain_count,
+                                 ApgdWorkspace<Mem>& w) {
+  reserve_entries(w.previous, contact_count, "apgd_previous_impulse");
+  reserve_entries(w.next, contact_count, "apgd_next_impulse");
+  reserve_entries(w.previous_velocity, grain_count, "apgd_previous_velocity");
+  reserve_entries(w.next_velocity, grain_count, "apgd_next_velocity");
+  reserve_entries(w.residual_rate_mps, contact_count, "apgd_residual_rate");
+  reserve_entries(w.previous_residual_rate_mps, contact_count, "apgd_previous_residual_rate");
+  copy_rows(w.previous, impulse, contact_count);
+  copy_rows(w.previous_velocity, velocity, grain_count);
+  ApgdIterates<Mem> it;
+  it.previous = w.previous, it.current = impulse, it.next = w.next;
+  it.previous_velocity = w.previous_velocity, it.velocity = velocity, it.next_velocity = w.next_velocity;
+  it.previous_rate = w.previous_residual_rate_mps, it.rate = w.residual_rate_mps;
+  if constexpr (frictional) {
+    reserve_entries(w.previous_tangential, contact_count, "apgd_previous_tangential_impulse");
+    reserve_entries(w.next_tangential, contact_count, "apgd_next_tangential_impulse");
+    reserve_entries(w.previous_spin, grain_count, "apgd_previous_spin");
+    reserve_entries(w.next_spin, grain_count, "apgd_next_spin");
+    reserve_entries(w.tangential_rate_mps, contact_count, "apgd_tangential_rate");
+    reserve_entries(w.previous_tangential_rate_mps, contact_count, "apgd_previous_tangential_rate");
+    copy_rows(w.previous_tangential, friction.tangential_impulse_Ns, contact_count);
+    copy_rows(w.previous_spin, friction.angular_velocity_radps, grain_count);
+    it.previous_tangential = w.previous_tangential, it.tangential = friction.tangential_impulse_Ns;
+    it.next_tangential = w.next_tangential;
+    it.previous_spin = w.previous_spin, it.spin = friction.angular_velocity_radps, it.next_spin = w.next_spin;
+    it.previous_tangential_rate = w.previous_tangential_rate_mps, it.tangential_rate = w.tangential_rate_mps;
+  }
+  return it;
+}
+
+template <class ExecSpace, bool frictional>
+ProjectionReport apgd_solve(const Contacts<typename ExecSpace::memory_space>& contacts,
+                            const typename Grains<typename ExecSpace::memory_space>::Scalar& inv_mass_per_kg,
+                            const typename Grains<typename ExecSpace::memory_space>::Vector& free_velocity_mps,
+                            const ImpulseView<typename ExecSpace::memory_space>& impulse_Ns,
+                            const typename Grains<typename ExecSpace::memory_space>::Vector& velocity_mps,
+                            const ContactFriction<typename ExecSpace::memory_space>& friction,
+                            const ProjectionSettings& settings,
+                            ApgdWorkspace<typename ExecSpace::memory_space>& workspace) {
   using Mem = typename ExecSpace::memory_space;
   const int contact_count = contacts.count, grain_count = int(free_velocity_mps.extent(0));
-  apply_impulses<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns, velocity_mps);
+  if constexpr (frictional)
+    apply_frictional_impulses<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns, velocity_mps,
+                                         friction);
+  else
+    apply_impulses<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns, velocity_mps);
   ProjectionReport report;
   report.products = 0.5;
   report.converged = contact_count == 0;
   if (report.converged || settings.max_iterations < 1) return report;
 
-  detail::reserve_entries(workspace.previous, contact_count, "apgd_previous_impulse");
-  detail::reserve_entries(workspace.next, contact_count, "apgd_next_impulse");
-  detail::reserve_entries(workspace.previous_velocity, grain_count, "apgd_previous_velocity");
-  detail::reserve_entries(workspace.next_velocity, grain_count, "apgd_next_velocity");
-  detail::reserve_entries(workspace.residual_rate_mps, contact_count, "apgd_residual_rate");
-  detail::reserve_entries(workspace.previous_residual_rate_mps, contact_count, "apgd_previous_residual_rate");
-  detail::apgd_target_rates<ExecSpace>(contacts, settings, workspace);
-  detail::scale_warm_start<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns, velocity_mps,
-                                      workspace);
+  apgd_target_rates<ExecSpace>(contacts, settings, workspace);
+  scale_warm_start<ExecSpace, frictional>(contacts, friction, inv_mass_per_kg, free_velocity_mps, impulse_Ns,
+                                          velocity_mps, workspace);
   report.products += 1.0;
-  detail::copy_rows(workspace.previous, impulse_Ns, contact_count);  // γ_{−1} = γ_0: no momentum yet
-  detail::copy_rows(workspace.previous_velocity, velocity_mps, grain_count);
-  detail::ApgdIterates<Mem> it{workspace.previous,
-                               impulse_Ns,
-                               workspace.next,
-                               workspace.previous_velocity,
-                               velocity_mps,
-                               workspace.next_velocity,
-                               workspace.previous_residual_rate_mps,
-                               workspace.residual_rate_mps};
+  ApgdIterates<Mem> it =
+      first_iterates<frictional>(impulse_Ns, velocity_mps, friction, contact_count, grain_count, workspace);
   double theta = 1.0, lipschitz = 1.0;
   for (;;) {
-    const detail::ApgdContactPass pass = detail::apgd_contact_pass<ExecSpace>(contacts, it, lipschitz, workspace);
+    ApgdContactPass pass;
+    if constexpr (frictional)
+      pass = apgd_frictional_contact_pass<ExecSpace>(contacts, friction, it, lipschitz, workspace);
+    else
+      pass = apgd_contact_pass<ExecSpace>(contacts, it, lipschitz, workspace);
     ++report.iterations;
     report.products += 0.5;
     report.residual_m = pass.residual_mps * settings.dt_s;
     report.relative_impulse_change = pass.largest_impulse > 0.0 ? pass.largest_change / pass.largest_impulse : 0.0;
     report.converged = report.residual_m <= settings.residual_tolerance_m;
     if (!iterations_left(report, settings)) break;
-    const double curvature =
-        detail::apgd_grain_pass<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, it, workspace);
+    double curvature;
+    if constexpr (frictional)
+      curvature =
+          apgd_frictional_grain_pass<ExecSpace>(contacts, friction, inv_mass_per_kg, free_velocity_mps, it, workspace);
+    else
+      curvature = apgd_grain_pass<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, it, workspace);
     report.products += 0.5;
     // 1 % above L·‖γ − y‖²_D: round-off in v(y) once the step is tiny must not double L.
     if (curvature > 1.01 * lipschitz * pass.step_norm) {
@@ -286,11 +427,39 @@ ProjectionReport project_contacts_apgd(
     theta = theta_next;
     it.advance();
   }
-  detail::copy_rows(impulse_Ns, it.current, contact_count);
-  detail::copy_rows(velocity_mps, it.velocity, grain_count);
-  report.max_gap_violation_m = detail::max_gap_violation_m<ExecSpace>(contacts, velocity_mps, settings);
+  copy_rows(impulse_Ns, it.current, contact_count);
+  copy_rows(velocity_mps, it.velocity, grain_count);
+  if constexpr (frictional) {
+    copy_rows(friction.tangential_impulse_Ns, it.tangential, contact_count);
+    copy_rows(friction.angular_velocity_radps, it.spin, grain_count);
+  }
+  report.max_gap_violation_m = max_gap_violation_m<ExecSpace>(contacts, velocity_mps, settings);
   report.products += 0.5;
   return report;
+}
+
+}  // namespace detail
+
+/// Solves for the impulses of `contacts` by APGD (in: the warm start, out: the solution; at
+/// least contacts.count entries) and writes v(λ) to `velocity_mps` (not the same View as
+/// `free_velocity_mps`); with `friction` enabled, the tangential impulses and the spins too
+/// (friction.tangential_impulse_Ns in and out, ω(λ) into friction.angular_velocity_radps). See
+/// the top of this header; the report is that of project_contacts, its iterations the passes
+/// over the contacts.
+template <class ExecSpace>
+ProjectionReport project_contacts_apgd(
+    const Contacts<typename ExecSpace::memory_space>& contacts,
+    const typename Grains<typename ExecSpace::memory_space>::Scalar& inv_mass_per_kg,
+    const typename Grains<typename ExecSpace::memory_space>::Vector& free_velocity_mps,
+    const ImpulseView<typename ExecSpace::memory_space>& impulse_Ns,
+    const typename Grains<typename ExecSpace::memory_space>::Vector& velocity_mps, const ProjectionSettings& settings,
+    ApgdWorkspace<typename ExecSpace::memory_space>& workspace,
+    const ContactFriction<typename ExecSpace::memory_space>& friction = {}) {
+  if (friction.enabled())
+    return detail::apgd_solve<ExecSpace, true>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns, velocity_mps,
+                                               friction, settings, workspace);
+  return detail::apgd_solve<ExecSpace, false>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns, velocity_mps,
+                                              friction, settings, workspace);
 }
 
 }  // namespace grt

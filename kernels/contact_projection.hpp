@@ -87,6 +87,7 @@
 
 #include "kernels/contact_colouring.hpp"
 #include "kernels/contact_detection.hpp"
+#include "kernels/contact_friction.hpp"
 #include "kernels/grains.hpp"
 #include "kernels/kokkos_compat.hpp"
 
@@ -132,10 +133,6 @@ inline bool iterations_left(const ProjectionReport& report, const ProjectionSett
   if (report.iterations < settings.max_iterations) return true;
   return report.residual_m > settings.impact_tolerance_m && report.iterations < settings.impact_max_iterations;
 }
-
-/// Impulses, one per contact (N·s); double whatever the grain precision, as sweeps to 1e-8 need.
-template <class MemorySpace>
-using ImpulseView = Kokkos::View<double*, MemorySpace>;
 
 /// The fields of the contact record that a Gauss–Seidel sweep reads, copied into colour order
 /// so that each colour is a contiguous range (in key order, a colour's contacts would be spread

@@ -17,6 +17,9 @@ struct Grains {
 
   Vector position_m;    ///< (x, y) of the centre
   Vector velocity_mps;  ///< (vx, vy)
+  /// ω, counter-clockwise (rad/s); moment of inertia m d²/8 (kernels/contact_friction.hpp).
+  /// Only the frictional contact solve changes it.
+  Scalar angular_velocity_radps;
   Scalar diameter_m;
   Scalar volume_m3;        ///< π d³ / 6
   Scalar inv_mass_per_kg;  ///< 1 / (ρ_s V)
@@ -25,6 +28,7 @@ struct Grains {
   explicit Grains(std::size_t n, const std::string& label = "grains")
       : position_m(label + "_position", n),
         velocity_mps(label + "_velocity", n),
+        angular_velocity_radps(label + "_angular_velocity", n),
         diameter_m(label + "_diameter", n),
         volume_m3(label + "_volume", n),
         inv_mass_per_kg(label + "_inv_mass", n) {}

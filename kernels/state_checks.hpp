@@ -70,6 +70,18 @@ double kinetic_energy_J(const Grains<typename ExecSpace::memory_space>& grains) 
       });
 }
 
+/// Σ_i ½ I_i ω_i², I = m d²/8 (J), in a fixed order.
+template <class ExecSpace>
+double rotational_kinetic_energy_J(const Grains<typename ExecSpace::memory_space>& grains) {
+  const auto w = grains.angular_velocity_radps;
+  const auto d = grains.diameter_m;
+  const auto inv_mass = grains.inv_mass_per_kg;
+  return deterministic_sum<ExecSpace>(
+      "grt::rotational_kinetic_energy", grains.size(), KOKKOS_LAMBDA(const std::size_t i) {
+        return 0.0625 * double(d(i)) * d(i) * double(w(i)) * w(i) / double(inv_mass(i));
+      });
+}
+
 /// Number of non-finite entries of a rank-2 node field.
 template <class ExecSpace, class Field>
 long count_non_finite(const Field& field) {

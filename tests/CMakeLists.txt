@@ -47,6 +47,7 @@ target_link_libraries(test_output PRIVATE HDF5::HDF5)
 target_compile_definitions(test_output PRIVATE GRT_TEST_PYTHON="${GRT_TEST_PYTHON}"
                                                GRT_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 grt_add_test(test_physics test_physics_checks.cpp)
+grt_add_test(test_friction test_friction.cpp)
 grt_add_test(test_stability test_stability.cpp)
 
 # The program as a user meets it (tests/cli_check.py): exit codes, paths checked before any work,

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "kernels/execution_spaces.hpp"
@@ -12,6 +14,9 @@ namespace grt {
 
 ContactMemory renumbered(const ContactMemory& memory, const std::vector<int>& new_index) {
   const std::size_t n = memory.key.size();
+  if (!memory.tangential_impulse_Ns.empty() && memory.tangential_impulse_Ns.size() != n)
+    throw std::invalid_argument("contact memory: " + std::to_string(memory.tangential_impulse_Ns.size()) +
+                                " tangential impulses for " + std::to_string(n) + " contacts");
   std::vector<std::int64_t> keys(n);
   for (std::size_t c = 0; c < n; ++c) {
     const int first = new_index[std::size_t(key_first(memory.key[c]))];
@@ -28,6 +33,7 @@ ContactMemory renumbered(const ContactMemory& memory, const std::vector<int>& ne
   for (const std::size_t c : order) {
     out.key.push_back(keys[c]);
     out.impulse_Ns.push_back(memory.impulse_Ns[c]);
+    if (!memory.tangential_impulse_Ns.empty()) out.tangential_impulse_Ns.push_back(memory.tangential_impulse_Ns[c]);
     if (!memory.colour.empty()) out.colour.push_back(memory.colour[c]);
   }
   return out;
@@ -50,11 +56,15 @@ template <class ExecSpace>
 void ContactStage<ExecSpace>::detect(const Grains<Mem>& grains) {
   std::swap(current_, previous_);
   std::swap(impulse_, previous_impulse_);
+  std::swap(tangential_impulse_, previous_tangential_impulse_);
   bin(grains);
   bins_current_ = false;  // the grains move before the next call
   const DetectionSettings detection{settings_.width_m, settings_.height_m, settings_.alert_distance_m};
   detect_contacts<ExecSpace>(grains, bins_, detection, current_, detection_workspace_);
   warm_start_impulses<ExecSpace>(previous_, previous_impulse_, current_, impulse_);
+  if (settings_.frictional())
+    carry_over_by_key<ExecSpace>(previous_, previous_tangential_impulse_, current_, tangential_impulse_, 0.0,
+                                 "contact_tangential_impulse");
   if (previous_coloured_)
     carry_over_by_key<ExecSpace>(previous_, workspace_.sweeps.colouring.colour, current_,
                                  workspace_.sweeps.start_colour, -1, "contact_start_colour");
@@ -65,16 +75,22 @@ void ContactStage<ExecSpace>::detect(const Grains<Mem>& grains) {
 
 template <class ExecSpace>
 ProjectionReport ContactStage<ExecSpace>::project(const Grains<Mem>& grains,
-                                                  const typename Grains<Mem>::Vector& free_velocity_mps, double dt_s,
-                                                  std::int64_t step, ContactProblem* problem) {
+                                                  const typename Grains<Mem>::Vector& free_velocity_mps,
+                                                  const typename Grains<Mem>::Scalar& free_angular_velocity_radps,
+                                                  double dt_s, std::int64_t step, ContactProblem* problem) {
   ProjectionSettings projection = settings_.projection;
   projection.dt_s = dt_s;
   projection.colour_order_seed = step;
   if (problem)
     *problem = contact_problem_of<ExecSpace>(current_, grains, free_velocity_mps,
                                              {impulse_, workspace_.sweeps.start_colour}, projection);
-  const ProjectionReport report = solve_contacts<ExecSpace>(current_, grains.inv_mass_per_kg, free_velocity_mps,
-                                                            impulse_, grains.velocity_mps, projection, workspace_);
+  ContactFriction<Mem> friction;
+  if (settings_.frictional())
+    friction = {settings_.friction,          settings_.wall_friction,       grains.diameter_m,
+                free_angular_velocity_radps, grains.angular_velocity_radps, tangential_impulse_};
+  const ProjectionReport report =
+      solve_contacts<ExecSpace>(current_, grains.inv_mass_per_kg, free_velocity_mps, impulse_, grains.velocity_mps,
+                                projection, workspace_, friction);
   if (problem) record_solution<ExecSpace>(*problem, impulse_, grains.velocity_mps, report);
   previous_coloured_ = projection.scheme == ProjectionScheme::coloured_gauss_seidel;
   return report;
@@ -112,6 +128,10 @@ ContactMemory ContactStage<ExecSpace>::memory() const {
   auto impulses = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), impulse_);
   m.key.assign(keys.data(), keys.data() + n);
   m.impulse_Ns.assign(impulses.data(), impulses.data() + n);
+  if (settings_.frictional()) {
+    auto tangential = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), tangential_impulse_);
+    m.tangential_impulse_Ns.assign(tangential.data(), tangential.data() + n);
+  }
   if (previous_coloured_) {
     auto colours = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), workspace_.sweeps.colouring.colour);
     m.colour.assign(colours.data(), colours.data() + n);
@@ -135,6 +155,15 @@ void ContactStage<ExecSpace>::restore(const ContactMemory& memory) {
   for (int c = 0; c < n; ++c) keys(c) = memory.key[c], impulses(c) = memory.impulse_Ns[c];
   Kokkos::deep_copy(current_.key, keys);
   Kokkos::deep_copy(impulse_, impulses);
+  if (settings_.frictional()) {
+    // a checkpoint of a frictionless run has none: the tangential impulses start from 0
+    tangential_impulse_ = ImpulseView<Mem>("restored_tangential_impulse", n);
+    if (!memory.tangential_impulse_Ns.empty()) {
+      auto tangential = Kokkos::create_mirror_view(tangential_impulse_);
+      for (int c = 0; c < n; ++c) tangential(c) = memory.tangential_impulse_Ns[c];
+      Kokkos::deep_copy(tangential_impulse_, tangential);
+    }
+  }
   previous_coloured_ = !memory.colour.empty();
   if (!previous_coloured_) return;
   workspace_.sweeps.colouring.colour = typename ContactColouring<Mem>::IndexView("restored_contact_colour", n);

@@ -20,7 +20,9 @@ struct ContactStageSettings {
   double width_m = 0.0, height_m = 0.0;
   double max_diameter_m = 0.0;
   double alert_distance_m = 0.0;
-  ProjectionSettings projection;  ///< dt_s is set per step
+  ProjectionSettings projection;               ///< dt_s is set per step
+  double friction = 0.0, wall_friction = 0.0;  ///< μ between grains, μ_w at the walls
+  bool frictional() const { return friction > 0.0 || wall_friction > 0.0; }
 };
 
 /// What the contact solve carries from step to step, in a portable form (checkpoints): contact
@@ -51,11 +53,15 @@ class ContactStage {
   void detect(const Grains<Mem>& grains);
 
   /// Solves the contact impulses for free velocities `free_velocity_mps` over `dt_s`, writing
-  /// the corrected velocities into grains.velocity_mps; `step` (the simulation's step number)
+  /// the corrected velocities into grains.velocity_mps (with friction, from the free angular
+  /// velocities `free_angular_velocity_radps`, the spins into grains.angular_velocity_radps;
+  /// without, that View is not read); `step` (the simulation's step number)
   /// seeds the order of the colours in the sweeps (ProjectionSettings::colour_order_seed).
   /// With `problem`, the solve's problem and solution are copied there (solver/model/contact_problem.hpp).
   ProjectionReport project(const Grains<Mem>& grains, const typename Grains<Mem>::Vector& free_velocity_mps,
-                           double dt_s, std::int64_t step, ContactProblem* problem = nullptr);
+                           const typename Grains<Mem>::Scalar& free_angular_velocity_radps, double dt_s,
+                           std::int64_t step, ContactProblem* problem = nullptr);
+  bool frictional() const { return settings_.frictional(); }
 
   /// Largest overlap −gap over the contacts found by the last detect() (m; 0 if none).
   double max_overlap_m() const;
@@ -77,6 +83,7 @@ class ContactStage {
   Contacts<Mem> current_, previous_;
   DetectionWorkspace<Mem> detection_workspace_;
   ImpulseView<Mem> impulse_, previous_impulse_;
+  ImpulseView<Mem> tangential_impulse_, previous_tangential_impulse_;  ///< with friction only
   ContactSolverWorkspace<Mem> workspace_;
   /// workspace_.sweeps.colouring.colour holds current_'s colours (after project() or restore()), for the
   /// next detect() to carry over

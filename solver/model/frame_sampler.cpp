@@ -41,6 +41,7 @@ HostFrame FrameSampler<ExecSpace>::sample(const Simulation<ExecSpace>& simulatio
   }
   f.position_m = simulation.position_rows_m();
   f.velocity_mps = simulation.velocity_rows_mps();
+  f.angular_velocity_radps = simulation.angular_velocity_rows_radps();
   return f;
 }
 

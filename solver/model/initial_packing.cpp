@@ -55,6 +55,9 @@ Scene settling_scene(const Scene& scene) {
   // lattice compacting against the wall, and they made it 2× slower (docs/performance.md).
   s.contacts.impact_max_iterations = settling_sweeps;
   s.contacts.relaxation = settling_relaxation;
+  // The sweeps are frictionless: every μ of a scene starts from the same packing.
+  s.contacts.friction = 0.0;
+  s.contacts.wall_friction = 0.0;
   return s;
 }
 

@@ -60,6 +60,8 @@ ContactStageSettings contact_settings(const Scene& scene, const std::vector<T>& 
   // The scene's one relaxation factor belongs to the scheme it selects (APGD has none).
   s.projection.jacobi_relaxation = scene.contacts.relaxation;
   s.projection.gauss_seidel_relaxation = scene.contacts.relaxation;
+  s.friction = scene.contacts.friction;
+  s.wall_friction = scene.contacts.wall_friction;
   return s;
 }
 
@@ -214,6 +216,7 @@ Simulation<ExecSpace>::Simulation(const Scene& scene, const SimulationPhysics& p
   allocate_grains(s.diameter_m.size());
   from_host_rows(grains_.position_m, reordered_rows(s.position_m, order, true));
   from_host_rows(grains_.velocity_mps, reordered_rows(s.velocity_mps, order, true));
+  restore_spins(s, order);
   max_speed_mps_ = max_speed_mps<ExecSpace>(grains_.velocity_mps);
   from_host_rows(grains_.diameter_m, reordered_rows(s.diameter_m, order, true));
   from_host_rows(grain_number_, order);
@@ -224,6 +227,15 @@ Simulation<ExecSpace>::Simulation(const Scene& scene, const SimulationPhysics& p
     // A snapshot of a run with the gas off has no gas fields: the gas starts at P₀, as from rest.
     if (!s.overpressure_Pa.empty() || !s.solid_fraction.empty()) restore_gas(s);
   }
+}
+
+template <class ExecSpace>
+void Simulation<ExecSpace>::restore_spins(const SimulationSnapshot& s, const std::vector<int>& order) {
+  if (s.angular_velocity_radps.empty()) return;  // every grain without spin, as allocated
+  if (s.angular_velocity_radps.size() != s.diameter_m.size())
+    throw std::invalid_argument("snapshot: " + std::to_string(s.angular_velocity_radps.size()) +
+                                " angular velocities for " + std::to_string(s.diameter_m.size()) + " grains");
+  from_host_rows(grains_.angular_velocity_radps, reordered_rows(s.angular_velocity_radps, order, true));
 }
 
 template <class ExecSpace>
@@ -246,6 +258,7 @@ void Simulation<ExecSpace>::allocate_grains(std::size_t n) {
   grain_number_ = Kokkos::View<int*, Mem>("grain_number", n);
   free_velocity_ = typename Grains<Mem>::Vector("free_velocity", n);
   if (physics_.gas_enabled) gas_acceleration_ = typename Grains<Mem>::Vector("gas_acceleration", n);
+  if (contacts_.frictional()) free_angular_velocity_ = typename Grains<Mem>::Scalar("free_angular_velocity", n);
 }
 
 template <class ExecSpace>
@@ -275,12 +288,15 @@ StepReport Simulation<ExecSpace>::advance() {
   timer_.time("integration", [&] {
     free_velocity<ExecSpace>(grains_.velocity_mps, gas_acceleration_, physics_.gravity_x_mps2, physics_.gravity_y_mps2,
                              dt, free_velocity_);
+    // no torque but the contacts': ω* = ω
+    if (contacts_.frictional()) Kokkos::deep_copy(free_angular_velocity_, grains_.angular_velocity_radps);
   });
   contact_problem_.reset();
   const bool capture = std::find(capture_steps_.begin(), capture_steps_.end(), report.step) != capture_steps_.end();
   ContactProblem* problem = capture ? &contact_problem_.emplace() : nullptr;
-  timer_.time("contact sweeps",
-              [&] { report.contacts = contacts_.project(grains_, free_velocity_, dt, report.step, problem); });
+  timer_.time("contact sweeps", [&] {
+    report.contacts = contacts_.project(grains_, free_velocity_, free_angular_velocity_, dt, report.step, problem);
+  });
   if (problem) describe_contact_problem(*problem, report.step);
   timer_.time("integration", [&] { advance_positions<ExecSpace>(grains_.position_m, grains_.velocity_mps, dt); });
   if (dt_control_.uses_closing_speed())
@@ -326,6 +342,7 @@ void Simulation<ExecSpace>::sort_grains() {
   const auto source = contacts_.bin(grains_).sorted_grain;
   grains_.position_m = gathered<ExecSpace>(grains_.position_m, source);
   grains_.velocity_mps = gathered<ExecSpace>(grains_.velocity_mps, source);
+  grains_.angular_velocity_radps = gathered<ExecSpace>(grains_.angular_velocity_radps, source);
   grains_.diameter_m = gathered<ExecSpace>(grains_.diameter_m, source);
   grains_.volume_m3 = gathered<ExecSpace>(grains_.volume_m3, source);
   grains_.inv_mass_per_kg = gathered<ExecSpace>(grains_.inv_mass_per_kg, source);
@@ -341,6 +358,20 @@ std::vector<Real> Simulation<ExecSpace>::position_rows_m() const {
 template <class ExecSpace>
 std::vector<Real> Simulation<ExecSpace>::velocity_rows_mps() const {
   return rows_by_number(grains_.velocity_mps, to_host_rows<int>(grain_number_));
+}
+
+template <class ExecSpace>
+std::vector<Real> Simulation<ExecSpace>::angular_velocity_rows_radps() const {
+  return rows_by_number(grains_.angular_velocity_radps, to_host_rows<int>(grain_number_));
+}
+
+template <class ExecSpace>
+void Simulation<ExecSpace>::capture_contact_problems(std::vector<long> steps) {
+  if (!steps.empty() && contacts_.frictional())
+    throw std::invalid_argument(
+        "contact problems are written of frictionless runs only (the file holds no tangential part); set "
+        "contacts.friction and contacts.wall_friction to 0");
+  capture_steps_ = std::move(steps);
 }
 
 template <class ExecSpace>
@@ -382,7 +413,9 @@ void Simulation<ExecSpace>::check(const StepReport& r) const {
 
 template <class ExecSpace>
 double Simulation<ExecSpace>::kinetic_energy_J() const {
-  return grt::kinetic_energy_J<ExecSpace>(grains_);
+  const double translation_J = grt::kinetic_energy_J<ExecSpace>(grains_);
+  if (!contacts_.frictional()) return translation_J;  // no grain spins
+  return translation_J + rotational_kinetic_energy_J<ExecSpace>(grains_);
 }
 
 template <class ExecSpace>
@@ -401,6 +434,7 @@ SimulationSnapshot Simulation<ExecSpace>::snapshot() const {
   s.slot_order = to_host_rows<int>(grain_number_);
   s.position_m = rows_by_number(grains_.position_m, s.slot_order);
   s.velocity_mps = rows_by_number(grains_.velocity_mps, s.slot_order);
+  if (contacts_.frictional()) s.angular_velocity_radps = rows_by_number(grains_.angular_velocity_radps, s.slot_order);
   s.diameter_m = rows_by_number(grains_.diameter_m, s.slot_order);
   s.contacts = renumbered(contacts_.memory(), s.slot_order);
   if (gas_) {

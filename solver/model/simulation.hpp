@@ -119,16 +119,20 @@ class Simulation {
   /// Host rows (N×2) of positions and velocities, grain g in row g.
   std::vector<Real> position_rows_m() const;
   std::vector<Real> velocity_rows_mps() const;
+  /// Host rows (N) of the angular velocities, grain g in row g.
+  std::vector<Real> angular_velocity_rows_radps() const;
   /// The gas stage, or nullptr with the gas off.
   const GasStage<ExecSpace>* gas() const { return gas_.get(); }
   const ContactStage<ExecSpace>& contacts() const { return contacts_; }
   const PhaseTimer& timer() const { return timer_; }
+  /// Of translation, and of rotation with friction (J).
   double kinetic_energy_J() const;
 
   SimulationSnapshot snapshot() const;
   /// The steps whose contact problem advance() copies out (contact_problem()), e.g. for
   /// grt-bench-contacts --problem; by step number, as StepReport::step counts them.
-  void capture_contact_problems(std::vector<long> steps) { capture_steps_ = std::move(steps); }
+  /// Frictional runs have none (std::invalid_argument).
+  void capture_contact_problems(std::vector<long> steps);
   /// The contact problem of the last step taken, if it was one of those; empty otherwise.
   const std::optional<ContactProblem>& contact_problem() const { return contact_problem_; }
   /// Sets all grain velocities to zero (the packing at rest before the cell is turned).
@@ -140,6 +144,8 @@ class Simulation {
   void check_step_collapse(const StepReport& report, const std::string& held_by);
   void allocate_grains(std::size_t n);
   void restore_gas(const SimulationSnapshot& snapshot);
+  /// The snapshot's angular velocities into the slots of `order` (none: all 0, as allocated).
+  void restore_spins(const SimulationSnapshot& snapshot, const std::vector<int>& order);
   /// Renumbers the slots in the order of the grains' cells, the warm-start contacts with them.
   void sort_grains();
   /// The step, time, scene sizes and grain numbers of a captured contact problem.
@@ -150,6 +156,7 @@ class Simulation {
   Grains<Mem> grains_;
   Kokkos::View<int*, Mem> grain_number_;  ///< of the grain in each slot
   typename Grains<Mem>::Vector free_velocity_, gas_acceleration_;
+  typename Grains<Mem>::Scalar free_angular_velocity_;  ///< ω*, with friction only
   ContactStage<ExecSpace> contacts_;
   VelocityBoxes<Mem> velocity_boxes_;  ///< of the closing speed's cells (time.step_limit)
   std::unique_ptr<GasStage<ExecSpace>> gas_;

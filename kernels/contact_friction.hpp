@@ -1,0 +1,137 @@
+#pragma once
+// Coulomb friction at the contacts (docs/contact-solvers.md, "Friction"): what the frictional
+// solve adds to the frictionless one of kernels/contact_projection.hpp.
+//
+// A contact's impulse is λ_n n + λ_t t, t = (−n_y, n_x), acting on its first grain i at the
+// contact point x_i − r_i n and, opposite, on j at x_j + r_j n; it spins each member by
+// Δω = −r λ_t / I, I = m d²/8 (a disk; DESIGN.md treats the grains as disks in the plane). The
+// tangential relative velocity at the contact, i's point against j's, is
+//     u_t = t·(v_i − v_j) − r_i ω_i − r_j ω_j          (v_j = ω_j = 0 for a wall),
+// and a unit λ_t changes it by w_t = 1/m_i + 1/m_j + r_i²/I_i + r_j²/I_j = 3 w_n, since r²/I = 2/m.
+// The cone is |λ_t| ≤ μ λ_n, μ the grains' or, at a wall, the wall's coefficient.
+//
+// The law solved is the cone complementarity relaxation of Anitescu (Math. Program. 105, 2006)
+// that Chrono's APGD solves: min ½λᵀAλ + bᵀλ over the product of the cones, whose optimality
+// conditions ask of a sliding contact a normal velocity u_n = μ |u_t| instead of 0: sliding grains
+// move apart by about μ |u_t| Δt per step (the relaxation's dilation), while sticking and
+// separating contacts obey Coulomb's law exactly.
+
+#include <Kokkos_Core.hpp>
+
+#include "kernels/contact_detection.hpp"
+#include "kernels/grains.hpp"
+#include "kernels/kokkos_compat.hpp"
+
+namespace grt {
+
+/// Impulses, one per contact (N·s); double whatever the grain precision, as sweeps to 1e-8 need.
+template <class MemorySpace>
+using ImpulseView = Kokkos::View<double*, MemorySpace>;
+
+/// The frictional part of a contact solve: the coefficients, the grains' radii and spins, and
+/// the tangential impulses (in: the warm start, out: the solution). Disabled (both coefficients
+/// 0), a solve does no friction work and its Views are not read.
+template <class MemorySpace>
+struct ContactFriction {
+  double grain_coefficient = 0.0;  ///< μ between grains
+  double wall_coefficient = 0.0;   ///< μ_w between a grain and a wall
+  typename Grains<MemorySpace>::Scalar diameter_m;
+  typename Grains<MemorySpace>::Scalar free_angular_velocity_radps;  ///< ω* (no torque but the contacts')
+  typename Grains<MemorySpace>::Scalar angular_velocity_radps;       ///< out: ω(λ)
+  ImpulseView<MemorySpace> tangential_impulse_Ns;
+
+  bool enabled() const { return grain_coefficient > 0.0 || wall_coefficient > 0.0; }
+};
+
+/// The tangential weight w_t = 3 w_n of the header, and √(w_t/w_n).
+inline constexpr double tangential_weight_ratio = 3.0;
+inline constexpr double sqrt_tangential_weight_ratio = 1.7320508075688772;
+
+/// 1/I = 8/(m d²) of a disk.
+KOKKOS_INLINE_FUNCTION double inverse_inertia(double inv_mass_per_kg, double diameter_m) {
+  return 8.0 * inv_mass_per_kg / (diameter_m * diameter_m);
+}
+
+/// The projection of (λ_n, λ_t) onto the cone |λ_t| ≤ μ λ_n in the metric diag(w_n, 3 w_n) of the
+/// solve: in the coordinates (λ_n, √3 λ_t) it is the Euclidean projection onto the cone of
+/// aperture √3 μ.
+KOKKOS_INLINE_FUNCTION void project_onto_cone(double mu, double& normal, double& tangential) {
+  const double aperture = sqrt_tangential_weight_ratio * mu;
+  const double scaled = sqrt_tangential_weight_ratio * abs_of(tangential);
+  if (scaled <= aperture * normal) return;  // inside
+  if (aperture * scaled <= -normal) {       // in the polar cone: released
+    normal = 0.0, tangential = 0.0;
+    return;
+  }
+  normal = (normal + aperture * scaled) / (1.0 + aperture * aperture);
+  const double t = aperture * normal / sqrt_tangential_weight_ratio;
+  tangential = tangential < 0.0 ? -t : t;
+}
+
+/// μ of contact c: the wall's coefficient at a wall contact.
+template <class Mem>
+KOKKOS_INLINE_FUNCTION double friction_coefficient(const ContactFriction<Mem>& f, int second) {
+  return is_wall(second) ? f.wall_coefficient : f.grain_coefficient;
+}
+
+/// u_t of contact c from velocities and spins (see the top of this header).
+template <class Mem, class Velocity, class Spin>
+KOKKOS_INLINE_FUNCTION double tangential_velocity_mps(const Contacts<Mem>& contacts,
+                                                      const typename Grains<Mem>::Scalar& diameter_m,
+                                                      const Velocity& velocity, const Spin& spin, int c) {
+  const int i = contacts.first(c), j = contacts.second(c);
+  double vx = velocity(i, 0), vy = velocity(i, 1);
+  double rolling = 0.5 * double(diameter_m(i)) * double(spin(i));
+  if (!is_wall(j)) {
+    vx -= velocity(j, 0), vy -= velocity(j, 1);
+    rolling += 0.5 * double(diameter_m(j)) * double(spin(j));
+  }
+  return -double(contacts.normal(c, 1)) * vx + double(contacts.normal(c, 0)) * vy - rolling;
+}
+
+/// The momentum Σ_{c ∋ g} ±(λ_n n + λ_t t) and the torque −r_g Σ_{c ∋ g} λ_t that grain g's
+/// contacts give it, in the grain's incidence order (the torque has the same sign on both members).
+template <class Mem>
+KOKKOS_INLINE_FUNCTION void gather_frictional_impulses(const Contacts<Mem>& contacts, const ImpulseView<Mem>& normal,
+                                                       const ImpulseView<Mem>& tangential,
+                                                       const typename Grains<Mem>::Scalar& diameter_m, int g,
+                                                       double& px, double& py, double& torque) {
+  px = 0.0, py = 0.0;
+  double tangential_sum = 0.0;
+  for (int p = contacts.incident_offset(g); p < contacts.incident_offset(g + 1); ++p) {
+    const int code = contacts.incident(p);
+    const int c = incident_contact(code);
+    const double sign = incident_sign(code);
+    const double nx = double(contacts.normal(c, 0)), ny = double(contacts.normal(c, 1));
+    const double ln = sign * normal(c), lt = sign * tangential(c);
+    px += ln * nx - lt * ny;
+    py += ln * ny + lt * nx;
+    tangential_sum += tangential(c);
+  }
+  torque = -0.5 * double(diameter_m(g)) * tangential_sum;
+}
+
+/// v = v* + M⁻¹ (momentum) and ω = ω* + I⁻¹ (torque) from the impulses (gather_frictional_impulses).
+template <class ExecSpace>
+void apply_frictional_impulses(const Contacts<typename ExecSpace::memory_space>& contacts,
+                               const typename Grains<typename ExecSpace::memory_space>::Scalar& inv_mass_per_kg,
+                               const typename Grains<typename ExecSpace::memory_space>::Vector& free_velocity_mps,
+                               const ImpulseView<typename ExecSpace::memory_space>& impulse_Ns,
+                               const typename Grains<typename ExecSpace::memory_space>::Vector& velocity_mps,
+                               const ContactFriction<typename ExecSpace::memory_space>& friction) {
+  const auto k = contacts;
+  const auto f = friction;
+  Kokkos::parallel_for(
+      "grt::apply_frictional_impulses", Kokkos::RangePolicy<ExecSpace>(0, free_velocity_mps.extent(0)),
+      KOKKOS_LAMBDA(const int g) {
+        double px, py, torque;
+        gather_frictional_impulses(k, impulse_Ns, f.tangential_impulse_Ns, f.diameter_m, g, px, py, torque);
+        const double inv_m = double(inv_mass_per_kg(g));
+        velocity_mps(g, 0) = Real(double(free_velocity_mps(g, 0)) + inv_m * px);
+        velocity_mps(g, 1) = Real(double(free_velocity_mps(g, 1)) + inv_m * py);
+        f.angular_velocity_radps(g) =
+            Real(double(f.free_angular_velocity_radps(g)) + inverse_inertia(inv_m, double(f.diameter_m(g))) * torque);
+      });
+}
+
+}  // namespace grt

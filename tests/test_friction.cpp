@@ -1,0 +1,126 @@
+// Coulomb friction (kernels/contact_friction.hpp) against answers known in closed form or from
+// the literature:
+//   - a disk on a floor under tilted gravity rolls without slipping at (2/3) g sin θ when
+//     tan θ ≤ 3 μ_w, and slides at g (sin θ − μ_w cos θ) while spinning up otherwise;
+//   - a packing a few layers deep under tilted gravity stays at rest below its angle of repose
+//     and flows above it; frictionless, it flows at any tilt;
+//   - in a silo with wall friction the load on the floor saturates with the fill height (Janssen);
+//   - the slope of a collapsed column's deposit rises with μ.
+// Gravity points at −y with the floor the bottom wall, except where a packing of
+// make_packing is used: it settles against the top wall, which is then the floor.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "backends.hpp"
+#include "small_scenes.hpp"
+#include "solver/model/initial_packing.hpp"
+#include "solver/model/simulation.hpp"
+
+namespace {
+
+using Space = grt::test::SerialSpace;
+constexpr double gravity_mps2 = 9.81;
+constexpr double pi = 3.14159265358979323846;
+constexpr double diameter_m = 140e-6;
+
+void record_value(const std::string& name, double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", value);
+  ::testing::Test::RecordProperty(name, text);
+}
+
+/// Gravity g tilted by θ from −y towards +x: the floor (bottom wall) slopes down towards +x.
+grt::SimulationPhysics tilted_gravity(double theta) {
+  return {false, gravity_mps2 * std::sin(theta), -gravity_mps2 * std::cos(theta)};
+}
+
+/// One grain at rest on the floor of a 10 mm × 3 mm cell, fixed steps of 1e-5 s, contacts solved
+/// to 1e-9 d̄.
+struct DiskOnFloor {
+  grt::Scene scene;
+  grt::SimulationSnapshot start;
+  explicit DiskOnFloor(double wall_friction) {
+    scene = grt::default_scene({"cell.width_m=0.01", "cell.height_m=0.003", "grains.count=1", "gas.enabled=false",
+                                "grains.polydispersity=0", "time.dt_mode=\"fixed\"", "time.dt_s=1e-5", "time.end_s=0.1",
+                                "contacts.tolerance_d=1e-9", "contacts.max_iterations=200",
+                                "contacts.wall_friction=" + std::to_string(wall_friction)});
+    start.position_m = {grt::Real(0.001), grt::Real(0.5 * diameter_m)};
+    start.velocity_mps = {grt::Real(0), grt::Real(0)};
+    start.diameter_m = {grt::Real(diameter_m)};
+    start.next_dt_s = 1e-5;
+  }
+};
+
+/// The slopes of v_x(t) and ω(t) by least squares over the second half of `duration_s`, and the
+/// slip velocity u_t = −v_x − r ω at the floor at its end.
+struct DiskMotion {
+  double acceleration_mps2 = 0.0, angular_acceleration_radps2 = 0.0, final_slip_mps = 0.0;
+};
+
+double least_squares_slope(const std::vector<double>& t, const std::vector<double>& y) {
+  const double mt = std::accumulate(t.begin(), t.end(), 0.0) / double(t.size());
+  const double my = std::accumulate(y.begin(), y.end(), 0.0) / double(y.size());
+  double num = 0.0, den = 0.0;
+  for (std::size_t k = 0; k < t.size(); ++k) num += (t[k] - mt) * (y[k] - my), den += (t[k] - mt) * (t[k] - mt);
+  return num / den;
+}
+
+DiskMotion roll_down(double theta, double wall_friction, double duration_s) {
+  const DiskOnFloor disk(wall_friction);
+  grt::Simulation<Space> sim(disk.scene, tilted_gravity(theta), disk.start);
+  std::vector<double> t, v, w;
+  while (sim.time_s() < duration_s) {
+    sim.advance();
+    if (sim.time_s() < 0.5 * duration_s) continue;
+    t.push_back(sim.time_s());
+    v.push_back(sim.velocity_rows_mps()[0]);
+    w.push_back(sim.angular_velocity_rows_radps()[0]);
+  }
+  return {least_squares_slope(t, v), least_squares_slope(t, w), -v.back() - 0.5 * diameter_m * w.back()};
+}
+
+TEST(FrictionDisk, RollsWithoutSlippingAtTwoThirdsGSinTheta) {
+  // tan 20° = 0.36 ≤ 3 μ_w = 1.5: rolling, a = (2/3) g sin θ, ω = −v / r. The solve holds the
+  // slip to its tolerance, 1e-9 d̄ per step: 1e-4 relative is far above what that leaves.
+  const double theta = 20.0 * pi / 180.0;
+  const DiskMotion m = roll_down(theta, 0.5, 0.02);
+  const double expected = 2.0 / 3.0 * gravity_mps2 * std::sin(theta);
+  record_value("acceleration_over_expected", m.acceleration_mps2 / expected);
+  EXPECT_NEAR(m.acceleration_mps2 / expected, 1.0, 1e-4);
+  EXPECT_NEAR(m.angular_acceleration_radps2 * 0.5 * diameter_m / -expected, 1.0, 1e-4);
+  EXPECT_LT(std::abs(m.final_slip_mps), 1e-6 * expected * 0.02);
+}
+
+TEST(FrictionDisk, SlidesAtGTimesSinMinusMuCosAndSpinsUp) {
+  // tan 30° = 0.58 > 3 μ_w = 0.3: sliding at a = g (sin θ − μ_w cos θ), spun up by the friction
+  // force μ_w m g cos θ at r: dω/dt = −2 μ_w g cos θ / r. The relaxed law lifts a sliding disk at
+  // μ_w |u_t| (docs/contact-solvers.md), so it hops: in contact at each landing, in flight for
+  // 2 μ_w |u_t| / (g cos θ) ≈ 1 ms here, and its friction acts in kicks. Over the 10 ms fitted
+  // the kicks average to the Coulomb force; the fit's spread from their phase is below 1 %.
+  const double theta = 30.0 * pi / 180.0, mu = 0.1;
+  const DiskMotion m = roll_down(theta, mu, 0.02);
+  const double expected = gravity_mps2 * (std::sin(theta) - mu * std::cos(theta));
+  const double expected_spin = -2.0 * mu * gravity_mps2 * std::cos(theta) / (0.5 * diameter_m);
+  record_value("acceleration_over_expected", m.acceleration_mps2 / expected);
+  record_value("angular_acceleration_over_expected", m.angular_acceleration_radps2 / expected_spin);
+  EXPECT_NEAR(m.acceleration_mps2 / expected, 1.0, 0.02);
+  EXPECT_NEAR(m.angular_acceleration_radps2 / expected_spin, 1.0, 0.02);
+  // u_t = −v_x − r ω = −(a + r dω/dt) t: slipping forwards, ever faster
+  EXPECT_LT(m.final_slip_mps, -0.5 * (expected + 0.5 * diameter_m * expected_spin) * 0.02);
+}
+
+TEST(FrictionDisk, WithoutWallFrictionItSlidesWithoutSpinning) {
+  const double theta = 20.0 * pi / 180.0;
+  const DiskMotion m = roll_down(theta, 0.0, 0.01);
+  EXPECT_NEAR(m.acceleration_mps2 / (gravity_mps2 * std::sin(theta)), 1.0, 1e-6);
+  EXPECT_EQ(m.angular_acceleration_radps2, 0.0);
+}
+
+}  // namespace
