@@ -124,3 +124,63 @@ TEST(FrictionDisk, WithoutWallFrictionItSlidesWithoutSpinning) {
 }
 
 }  // namespace
+
+namespace {
+
+/// The packing of grt::test::small_scene (150 grains, 20 across and 7 rows deep, settled on
+/// the top wall), frictionless as every packing is settled.
+const grt::PlacedGrains& small_packing() {
+  static const grt::PackingResult packing = grt::make_packing<Space>(grt::test::small_scene());
+  return packing.grains;
+}
+
+/// Gravity tilted by θ from +y (towards the top wall, the packing's floor) towards +x.
+grt::SimulationPhysics tilted_towards_top_wall(double theta) {
+  return {false, gravity_mps2 * std::sin(theta), gravity_mps2 * std::cos(theta)};
+}
+
+struct TiltedMotion {
+  double max_displacement_d = 0.0;      ///< of any grain, over the window
+  double centre_of_mass_shift_d = 0.0;  ///< along x, downhill, over the window
+};
+
+/// The small packing with friction μ = μ_w under gravity tilted by θ: 20 ms to start, then the
+/// motion over the next `window_s`.
+TiltedMotion tilted_packing(double mu, double theta, double window_s) {
+  const grt::Scene scene = grt::test::small_scene(
+      {"contacts.friction=" + std::to_string(mu), "contacts.wall_friction=" + std::to_string(mu)});
+  grt::Simulation<Space> sim(scene, tilted_towards_top_wall(theta), small_packing());
+  while (sim.time_s() < 0.02) sim.advance();
+  const std::vector<grt::Real> start = sim.position_rows_m();
+  while (sim.time_s() < 0.02 + window_s) sim.advance();
+  const std::vector<grt::Real> end = sim.position_rows_m();
+  TiltedMotion m;
+  const std::size_t n = start.size() / 2;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = end[2 * i] - start[2 * i], dy = end[2 * i + 1] - start[2 * i + 1];
+    m.max_displacement_d = std::max(m.max_displacement_d, std::hypot(dx, dy) / scene.grains.diameter_m);
+    m.centre_of_mass_shift_d += dx / scene.grains.diameter_m / double(n);
+  }
+  return m;
+}
+
+TEST(FrictionPacking, RestsBelowItsAngleOfReposeAndFlowsAboveIt) {
+  // Measured (40 ms after 20 ms, this packing): μ = 0.5 at 5°, 10°, 20° moves its centre of mass
+  // by at most 0.0012 d̄ and no grain by more than 0.25 d̄ (a surface grain rolling into a
+  // hollow), at 30° by 0.47 d̄ (grains up to 4 d̄); frictionless, 0.41 d̄ at 20° and 0.57 d̄ at 30°.
+  // The bounds: a tenth of what flow gives, and half of it.
+  const double window_s = 0.04;
+  const TiltedMotion rest = tilted_packing(0.5, 20.0 * pi / 180.0, window_s);
+  const TiltedMotion flow = tilted_packing(0.5, 40.0 * pi / 180.0, window_s);
+  const TiltedMotion frictionless = tilted_packing(0.0, 20.0 * pi / 180.0, window_s);
+  record_value("rest_centre_of_mass_shift_d", rest.centre_of_mass_shift_d);
+  record_value("rest_max_displacement_d", rest.max_displacement_d);
+  record_value("flow_centre_of_mass_shift_d", flow.centre_of_mass_shift_d);
+  record_value("frictionless_centre_of_mass_shift_d", frictionless.centre_of_mass_shift_d);
+  EXPECT_LT(std::abs(rest.centre_of_mass_shift_d), 0.02);
+  EXPECT_LT(rest.max_displacement_d, 0.5);
+  EXPECT_GT(flow.centre_of_mass_shift_d, 0.2);
+  EXPECT_GT(frictionless.centre_of_mass_shift_d, 0.2);
+}
+
+}  // namespace

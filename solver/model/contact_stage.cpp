@@ -120,6 +120,12 @@ double ContactStage<ExecSpace>::wall_impulse_Ns(Wall wall) const {
 }
 
 template <class ExecSpace>
+StressMoment ContactStage<ExecSpace>::stress_moment(const Grains<Mem>& grains) const {
+  return contact_stress_moment<ExecSpace>(current_, grains, impulse_,
+                                          settings_.frictional() ? tangential_impulse_ : ImpulseView<Mem>());
+}
+
+template <class ExecSpace>
 ContactMemory ContactStage<ExecSpace>::memory() const {
   ContactMemory m;
   const int n = current_.count;

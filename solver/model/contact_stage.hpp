@@ -11,6 +11,7 @@
 #include "kernels/cell_binning.hpp"
 #include "kernels/contact_detection.hpp"
 #include "kernels/contact_solver.hpp"
+#include "kernels/contact_stress.hpp"
 #include "kernels/grains.hpp"
 #include "solver/io/contact_problem_file.hpp"
 
@@ -67,6 +68,9 @@ class ContactStage {
   double max_overlap_m() const;
   /// Σ of the impulses on grain–wall contacts of `wall` from the last project() (N·s).
   double wall_impulse_Ns(Wall wall) const;
+  /// The Love–Weber moment Σ_c Λ_c ⊗ l_c of the last project()'s impulses (kernels/contact_stress.hpp):
+  /// divided by an area and the step, the mean stress there.
+  StressMoment stress_moment(const Grains<Mem>& grains) const;
   int contact_count() const { return current_.count; }
   /// The cells grains are binned into (of the largest diameter plus the alert distance).
   const CellGrid& cells() const { return cells_; }
