@@ -86,6 +86,8 @@ TEST(Scene, KeysNotGivenTakeTheDocumentedDefaults) {
   EXPECT_EQ(scene.packing.max_displacement_d, 0.1);
   EXPECT_EQ(scene.packing.alert_distance_d, 0.2);
   EXPECT_EQ(scene.contacts.scheme, grt::ContactScheme::apgd);
+  EXPECT_EQ(scene.contacts.friction, 0.0);  // frictionless unless asked
+  EXPECT_EQ(scene.contacts.wall_friction, 0.0);
   EXPECT_EQ(scene.pressure.method, grt::PressureMethod::mgcg);
   EXPECT_DOUBLE_EQ(grt::grid_spacing_m(scene), 0.35e-3);
 
@@ -129,6 +131,14 @@ TEST(Scene, EveryBadValueIsRejectedWithItsKeyLineAndWhatIsAllowed) {
       {"pressure.tolerance", "inf", "allowed: a finite value in (0, 1)"},
       {"output.checkpoint_interval_s", "-1.0", "allowed: a finite value >= 0"},
       {"analysis.interface_threshold", "1.5", "allowed: a finite value in (0, 1)"},
+      {"contacts.friction", "-0.1", "-0.1 is out of range; allowed: a finite value >= 0"},
+      {"contacts.friction", "nan", "allowed: a finite value >= 0"},
+      {"contacts.friction", "inf", "allowed: a finite value >= 0"},
+      {"contacts.friction", "\"0.5\"", "\"0.5\" is a string; allowed: a number"},
+      {"contacts.wall_friction", "-0.001", "-0.001 is out of range; allowed: a finite value >= 0"},
+      {"contacts.wall_friction", "-nan", "allowed: a finite value >= 0"},
+      {"contacts.wall_friction", "-inf", "allowed: a finite value >= 0"},
+      {"contacts.wall_friction", "\"rough\"", "\"rough\" is a string; allowed: a number"},
       // values that contradict others
       {"grains.count", "1000000", "allowed: at most"},
       {"grains.diameter_m", "0.02", "does not fit"},
@@ -203,6 +213,37 @@ TEST(Scene, ACharacterOutsideAsciiWhereTomlAllowsNoneNamesItsLineAndColumn) {
   EXPECT_TRUE(contains(number.what(), "'140\u00b5m' is not a TOML value (a character outside ASCII (U+00B5)"))
       << number.what();
   EXPECT_TRUE(contains(error_of(text, {"contacts.scheme=\u00b5"}).what(), "\"\u00b5\" is not a choice"));
+}
+
+TEST(Scene, FrictionNeedsTheApgdSchemeTheSweepsAreFrictionless) {
+  for (const std::string key : {"contacts.friction", "contacts.wall_friction"}) {
+    for (const std::string scheme : {"gauss_seidel", "jacobi"}) {
+      SCOPED_TRACE(key + " with " + scheme);
+      const SceneText scene = valid_scene_with(key, "0.5");
+      const grt::SceneError error = error_of(scene.text, {"contacts.scheme=" + scheme});
+      EXPECT_EQ(error.key(), key);
+      EXPECT_EQ(error.where().rfind("test.toml:" + std::to_string(scene.line) + ":", 0), 0u) << error.where();
+      EXPECT_TRUE(contains(error.what(), key + ": 0.5 needs contacts.scheme (--set contacts.scheme=" + scheme +
+                                             ") = \"apgd\", not \"" + scheme + "\""))
+          << error.what();
+      EXPECT_TRUE(contains(error.what(), "the gauss_seidel and jacobi sweeps are frictionless")) << error.what();
+      // Frictionless, every scheme is fine.
+      EXPECT_NO_THROW(grt::parse_scene(valid_scene_with(key, "0.0").text, "test.toml", {"contacts.scheme=" + scheme}));
+    }
+    const grt::Scene scene = grt::parse_scene(valid_scene_with(key, "0.5").text, "test.toml");
+    EXPECT_EQ(scene.contacts.scheme, grt::ContactScheme::apgd);  // the default
+    EXPECT_EQ(key == "contacts.friction" ? scene.contacts.friction : scene.contacts.wall_friction, 0.5);
+  }
+  grt::Scene in_code = grt::default_scene();
+  in_code.contacts.scheme = grt::ContactScheme::jacobi;
+  in_code.contacts.wall_friction = 0.3;
+  try {
+    grt::validate_scene(in_code);
+    ADD_FAILURE() << "no SceneError";
+  } catch (const grt::SceneError& error) {
+    EXPECT_EQ(error.key(), "contacts.wall_friction");
+    EXPECT_TRUE(contains(error.what(), "frictionless")) << error.what();
+  }
 }
 
 TEST(Scene, AFixedTimeStepNeedsNoAdaptiveBounds) {
@@ -395,6 +436,10 @@ grt::Scene random_scene(std::mt19937_64& rng) {
   s.contacts.max_recovery_speed_m_s = uniform(1e-4, 1.0);
   s.contacts.overlap_slop_d = uniform(0, 1);
   s.contacts.impact_tolerance_d = uniform(1e-6, 0.1);
+  // Friction needs APGD (the sweeps are frictionless).
+  const bool frictional = s.contacts.scheme == grt::ContactScheme::apgd;
+  s.contacts.friction = frictional && coin() ? uniform(0.0, 1.0) : 0.0;
+  s.contacts.wall_friction = frictional && coin() ? uniform(0.0, 1.0) : 0.0;
   const grt::PressureMethod methods[] = {grt::PressureMethod::multigrid, grt::PressureMethod::mgcg,
                                          grt::PressureMethod::gauss_seidel, grt::PressureMethod::jacobi};
   s.pressure.method = methods[integer(0, 3)];
@@ -452,6 +497,8 @@ void expect_identical(const grt::Scene& a, const grt::Scene& b) {
   EXPECT_EQ(a.contacts.overlap_slop_d, b.contacts.overlap_slop_d);
   EXPECT_EQ(a.contacts.impact_tolerance_d, b.contacts.impact_tolerance_d);
   EXPECT_EQ(a.contacts.impact_max_iterations, b.contacts.impact_max_iterations);
+  EXPECT_EQ(a.contacts.friction, b.contacts.friction);
+  EXPECT_EQ(a.contacts.wall_friction, b.contacts.wall_friction);
   EXPECT_EQ(a.pressure.method, b.pressure.method);
   EXPECT_EQ(a.pressure.tolerance, b.pressure.tolerance);
   EXPECT_EQ(a.pressure.max_iterations, b.pressure.max_iterations);
@@ -492,7 +539,7 @@ TEST(Scene, ToTomlWritesEveryKey) {
     EXPECT_NE(text.find(line, at), std::string::npos) << key << " missing in\n" << text;
   }
   // A new key must be added to random_scene and expect_identical above, and to docs/scenes.md.
-  EXPECT_EQ(grt::scene_keys().size(), 50u);
+  EXPECT_EQ(grt::scene_keys().size(), 52u);
 }
 
 TEST(Scene, EqualityNoticesChanges) {

@@ -168,6 +168,20 @@ void check_time(const Scene& scene, const Origins& origins) {
                "] s; allowed: dt_min_s <= dt_s <= dt_max_s");
 }
 
+/// Only APGD solves the frictional problem (the cone relaxation); the projected sweeps solve the
+/// normal impulses alone.
+void check_friction(const Scene& scene, const Origins& origins) {
+  const auto& contacts = scene.contacts;
+  if (contacts.scheme == ContactScheme::apgd) return;
+  for (const auto& [key, mu] : {std::pair<std::string_view, double>{"contacts.friction", contacts.friction},
+                                {"contacts.wall_friction", contacts.wall_friction}})
+    if (mu > 0.0)
+      reject(origins, key,
+             format_number(mu) + " needs " + at(origins, "contacts.scheme") + " = \"apgd\", not \"" +
+                 std::string(name_of(contacts.scheme)) +
+                 "\": the gauss_seidel and jacobi sweeps are frictionless; allowed: 0 with them");
+}
+
 }  // namespace
 
 SceneError::SceneError(std::string where, std::string key, const std::string& problem)
@@ -248,6 +262,7 @@ void validate(const Scene& scene, const Origins& origins) {
   check_grains_fit(scene, origins);
   check_grid(scene, origins);
   check_time(scene, origins);
+  check_friction(scene, origins);
 }
 
 }  // namespace scene_fields

@@ -70,6 +70,10 @@ BAD_VALUES = [  # Scene.EveryBadValueIsRejectedWithItsKeyLineAndWhatIsAllowed
     ("cell.height_m", '[0.01, -2, { a = 1.5 }, "x", []]'), ("grains.diameter_m", "140\u00b5m"),
     ("contacts.scheme", '"""apgd\\\n  \u00b0"""'), ("contacts.scheme", '"""\\\u03b1"""'),
     ("contacts.scheme", '"""a \u00b5 \\n\u00b2"""'), ("contacts.scheme", "'''\u00b5'''"),
+    # contacts.friction and contacts.wall_friction (issue 31): ranges and types
+    ("contacts.friction", "-0.1"), ("contacts.friction", "nan"), ("contacts.friction", "inf"),
+    ("contacts.friction", '"0.5"'), ("contacts.wall_friction", "-0.001"), ("contacts.wall_friction", "-nan"),
+    ("contacts.wall_friction", "-inf"), ("contacts.wall_friction", '"rough"'),
 ]
 # tests/ensemble_check.py's scenes: one refused by validation, one whose settling fails.
 TINY_SCENE = "[cell]\nwidth_m = 0.003\nheight_m = 0.004\n\n[grains]\ncount = 150\n\n[time]\nend_s = 0.004\n\n" \
@@ -85,6 +89,11 @@ def scene_seeds(resolved_toml):
              "no-grain-amount.toml": valid_scene_with("grains.count"),
              "count-and-filling-height.toml": valid_scene_with("grains.filling_height_m", "0.005"),
              "fixed-step.toml": valid_scene_with("time.dt_mode", '"fixed"'),
+             # Scene.FrictionNeedsTheApgdSchemeTheSweepsAreFrictionless
+             "friction-with-apgd.toml": valid_scene_with("contacts.friction", "0.5"),
+             "friction-with-jacobi.toml": valid_scene_with("contacts.friction", '0.5\nscheme = "jacobi"'),
+             "wall-friction-with-gauss-seidel.toml": valid_scene_with("contacts.wall_friction",
+                                                                      '0.5\nscheme = "gauss_seidel"'),
              "ensemble-tiny.toml": TINY_SCENE,
              "ensemble-broken.toml": TINY_SCENE.replace("count = 150", "count = 150\npolydispersity = 2.0"),
              "ensemble-unstable.toml": TINY_SCENE.replace("end_s = 0.004", 'end_s = 0.004\ndt_mode = "fixed"\n'
