@@ -647,9 +647,16 @@ grt::CheckpointState sample_state(std::size_t grains, unsigned seed) {
     for (int k = 0; k < 4; ++k) s.velocity_mps[k] = special[k];
     std::memcpy(&s.velocity_mps[4], &quiet_nan_with_payload, sizeof(Real));
   }
+  s.angular_velocity_radps = uniform<Real>(grains, -300.0, 300.0, seed + 3);
+  if (grains >= 3) {
+    s.angular_velocity_radps[0] = -Real(0);
+    s.angular_velocity_radps[1] = std::numeric_limits<Real>::denorm_min();
+    s.angular_velocity_radps[2] = std::numeric_limits<Real>::max();
+  }
   s.last_dt_s = 1.5e-5;
   s.contact_keys = {-1, 0, 42, std::numeric_limits<std::int64_t>::max(), std::numeric_limits<std::int64_t>::min()};
   s.contact_impulses = uniform<double>(5, 0.0, 1e-9, seed + 5);
+  s.contact_tangential_impulses = {-3e-10, -0.0, std::nextafter(1e-9, 0.0), 0.0, 4.9406564584124654e-324};
   s.contact_colours = {0, 3, 1, std::numeric_limits<std::int32_t>::max(), 2};
   s.grid_nx = 6;
   s.grid_ny = 3;
@@ -667,9 +674,11 @@ void expect_bitwise_equal(const grt::CheckpointState& a, const grt::CheckpointSt
   EXPECT_TRUE(same_bits(a.position_m, b.position_m));
   EXPECT_TRUE(same_bits(a.velocity_mps, b.velocity_mps));
   EXPECT_TRUE(same_bits(a.diameter_m, b.diameter_m));
+  EXPECT_TRUE(same_bits(a.angular_velocity_radps, b.angular_velocity_radps));
   EXPECT_TRUE(same_bits(a.last_dt_s, b.last_dt_s));
   EXPECT_TRUE(same_bits(a.contact_keys, b.contact_keys));
   EXPECT_TRUE(same_bits(a.contact_impulses, b.contact_impulses));
+  EXPECT_TRUE(same_bits(a.contact_tangential_impulses, b.contact_tangential_impulses));
   EXPECT_EQ(a.contact_colours, b.contact_colours);
   EXPECT_EQ(a.grid_nx, b.grid_nx);
   EXPECT_EQ(a.grid_ny, b.grid_ny);
@@ -690,6 +699,76 @@ TEST(Checkpoint, RoundTripIsBitwise) {
   const grt::CheckpointState empty;  // no grains, no contacts, gas off
   grt::write_checkpoint(path, empty);
   expect_bitwise_equal(grt::read_checkpoint(path), empty);
+}
+
+TEST(Checkpoint, AFrictionlessStateHasNoFrictionDatasetsAndReadsBackWithout) {
+  TemporaryDirectory dir;
+  const std::string path = dir.file("ckpt.h5");
+  auto state = sample_state(20, 4);
+  state.angular_velocity_radps.clear();
+  state.contact_tangential_impulses.clear();
+  grt::write_checkpoint(path, state);
+  {
+    const grt::h5::File file(path, grt::h5::File::Mode::read_only);
+    EXPECT_EQ(file.attribute<std::int32_t>("/", "checkpoint_format_version"), 2);
+    EXPECT_FALSE(file.exists("/grains/angular_velocity_radps"));
+    EXPECT_FALSE(file.exists("/contacts/tangential_impulses"));
+  }
+  expect_bitwise_equal(grt::read_checkpoint(path), state);
+
+  // With friction: (N,) and (M,), beside their grains and contacts.
+  grt::write_checkpoint(path, sample_state(20, 4));
+  const grt::h5::File file(path, grt::h5::File::Mode::read_only);
+  EXPECT_EQ(file.shape("/grains/angular_velocity_radps"), (grt::h5::Shape{20}));
+  EXPECT_EQ(file.shape("/contacts/tangential_impulses"), (grt::h5::Shape{5}));
+}
+
+/// Sets the root attribute checkpoint_format_version of an existing checkpoint.
+void set_checkpoint_version(const std::string& path, std::int32_t version) {
+  grt::h5::File file(path, grt::h5::File::Mode::read_write);
+  file.set_attribute<std::int32_t>("/", "checkpoint_format_version", version);
+  file.close();
+}
+
+TEST(Checkpoint, AVersionOneFileReadsAsAStateWithoutSpinOrTangentialImpulses) {
+  TemporaryDirectory dir;
+  // A checkpoint as version 1 wrote it: the layout of version 2 without the friction datasets.
+  const std::string path = dir.file("v1.ckpt");
+  auto state = sample_state(12, 6);
+  state.angular_velocity_radps.clear();
+  state.contact_tangential_impulses.clear();
+  grt::write_checkpoint(path, state);
+  set_checkpoint_version(path, 1);
+  expect_bitwise_equal(grt::read_checkpoint(path), state);
+
+  // Version 1 has no friction datasets: any there are not read as its state.
+  const std::string edited = dir.file("v1-edited.ckpt");
+  grt::write_checkpoint(edited, sample_state(12, 6));
+  set_checkpoint_version(edited, 1);
+  const grt::CheckpointState read = grt::read_checkpoint(edited);
+  EXPECT_TRUE(read.angular_velocity_radps.empty());
+  EXPECT_TRUE(read.contact_tangential_impulses.empty());
+  expect_bitwise_equal(read, state);
+}
+
+TEST(Checkpoint, AFrictionDatasetOfAnotherSizeIsRefused) {
+  TemporaryDirectory dir;
+  const std::string path = dir.file("ckpt.h5");
+  for (const std::string dataset : {"/grains/angular_velocity_radps", "/contacts/tangential_impulses"}) {
+    SCOPED_TRACE(dataset);
+    grt::write_checkpoint(path, sample_state(12, 6));
+    {
+      grt::h5::File file(path, grt::h5::File::Mode::read_write);
+      file.remove(dataset);
+      const std::vector<double> three{1.0, 2.0, 3.0};
+      if (dataset == "/grains/angular_velocity_radps")
+        file.write<Real>(dataset, std::vector<Real>(three.begin(), three.end()).data(), {3});
+      else
+        file.write<double>(dataset, three.data(), {3});
+      file.close();
+    }
+    EXPECT_THROW(grt::read_checkpoint(path), grt::FileError);
+  }
 }
 
 TEST(Checkpoint, AFailedRenameLeavesTheTargetAndNoTemporaryFile) {
@@ -753,6 +832,12 @@ TEST(Checkpoint, RejectsInconsistentStatesBeforeTouchingTheFile) {
   state = sample_state(10, 3);
   state.grid_nx = 7;
   EXPECT_THROW(grt::write_checkpoint(path, state), std::invalid_argument);
+  state = sample_state(10, 3);
+  state.angular_velocity_radps.pop_back();
+  EXPECT_THROW(grt::write_checkpoint(path, state), std::invalid_argument);
+  state = sample_state(10, 3);
+  state.contact_tangential_impulses.push_back(0);
+  EXPECT_THROW(grt::write_checkpoint(path, state), std::invalid_argument);
   EXPECT_FALSE(fs::exists(path));
   EXPECT_FALSE(fs::exists(path + ".tmp"));
 }
@@ -771,6 +856,21 @@ TEST(Checkpoint, RefusesFilesOfAnotherVersionOrKind) {
     FAIL() << "read a checkpoint of version 99";
   } catch (const grt::FileError& error) {
     EXPECT_NE(std::string(error.what()).find("checkpoint_format_version 99"), std::string::npos) << error.what();
+  }
+  // The next version, and none before the first, are refused too.
+  for (const std::int32_t version : {grt::checkpoint_format_version + 1, 0, -1}) {
+    SCOPED_TRACE(version);
+    grt::write_checkpoint(path, sample_state(4, 9));
+    set_checkpoint_version(path, version);
+    try {
+      grt::read_checkpoint(path);
+      ADD_FAILURE() << "read a checkpoint of version " << version;
+    } catch (const grt::FileError& error) {
+      EXPECT_NE(std::string(error.what())
+                    .find("checkpoint_format_version " + std::to_string(version) + ", this program reads 1 to 2"),
+                std::string::npos)
+          << error.what();
+    }
   }
   { grt::OutputFile out(dir.file("run.h5"), SampleRun().setup()); }
   EXPECT_THROW(grt::read_checkpoint(dir.file("run.h5")), grt::FileError);

@@ -27,6 +27,7 @@
 #include "solver/io/snapshot_checks.hpp"
 #include "solver/model/grain_placement.hpp"
 #include "solver/model/simulation.hpp"
+#include "solver/model/simulation_checkpoint.hpp"
 #include "temporary_directory.hpp"
 
 namespace {
@@ -59,11 +60,13 @@ grt::CheckpointState builtin_checkpoint() {
   c.position_m = std::move(rows.position_m);
   c.diameter_m = std::move(rows.diameter_m);
   c.velocity_mps.assign(c.position_m.size(), grt::Real(-1e-3));
+  c.angular_velocity_radps.assign(c.diameter_m.size(), grt::Real(2.5));
   c.contact_keys = {grt::contact_key(0, 1),  grt::contact_key(0, grt::wall_code(int(grt::Wall::top))),
                     grt::contact_key(1, 2),  grt::contact_key(1, 87),
                     grt::contact_key(7, 8),  grt::contact_key(85, grt::wall_code(int(grt::Wall::right))),
                     grt::contact_key(90, 91)};
   c.contact_impulses = {1e-9, 2e-9, 0.0, 5e-10, 3e-9, 1e-10, 4e-9};
+  c.contact_tangential_impulses = {-2e-10, 5e-10, 0.0, -1e-10, 1e-9, 0.0, -3e-9};
   c.contact_colours = {0, 1, 2, 3, 0, 0, 0};
   const grt::NodeGrid grid = grt::scene_node_grid(scene);
   c.grid_nx = grid.nx;
@@ -236,6 +239,25 @@ TEST(SnapshotChecks, AGoodCheckpointOfTheBuiltInScenePassesAsRestartAndAsPacking
   EXPECT_EQ(rejection(good, grt::SnapshotUse::packing), "");
 }
 
+TEST(SnapshotChecks, ASnapshotsSpinAndTangentialImpulsesGoToTheCheckpointAndBack) {
+  const grt::Scene scene = grt::default_scene();
+  const grt::CheckpointState c = builtin_checkpoint();
+  const grt::SimulationSnapshot s = grt::snapshot_of(c);
+  EXPECT_EQ(s.angular_velocity_radps, c.angular_velocity_radps);
+  EXPECT_EQ(s.contacts.tangential_impulse_Ns, c.contact_tangential_impulses);
+  const grt::CheckpointState again = grt::checkpoint_of(s, grt::scene_node_grid(scene), scene);
+  EXPECT_EQ(again.angular_velocity_radps, c.angular_velocity_radps);
+  EXPECT_EQ(again.contact_tangential_impulses, c.contact_tangential_impulses);
+
+  // A frictionless snapshot has neither, and its checkpoint neither.
+  grt::SimulationSnapshot frictionless = s;
+  frictionless.angular_velocity_radps.clear();
+  frictionless.contacts.tangential_impulse_Ns.clear();
+  const grt::CheckpointState without = grt::checkpoint_of(frictionless, grt::scene_node_grid(scene), scene);
+  EXPECT_TRUE(without.angular_velocity_radps.empty());
+  EXPECT_TRUE(without.contact_tangential_impulses.empty());
+}
+
 TEST(SnapshotChecks, ASavedPackingHasNoStepToContinueWithSoItIsNoRestart) {
   // --save-packing writes t = 0, dt_s = 0, no contacts and no gas fields.
   grt::CheckpointState packing = builtin_checkpoint();
@@ -244,6 +266,7 @@ TEST(SnapshotChecks, ASavedPackingHasNoStepToContinueWithSoItIsNoRestart) {
   packing.contact_keys.clear();
   packing.contact_impulses.clear();
   packing.contact_colours.clear();
+  packing.contact_tangential_impulses.clear();
   packing.pressure_pa.clear();
   packing.solid_fraction.clear();
   packing.grid_nx = packing.grid_ny = 0;
@@ -270,12 +293,16 @@ TEST(SnapshotChecks, EveryValueOutsideWhatARunWritesIsNamedWithItsFirstIndex) {
       {[=](auto& c) { c.position_m[2 * 9] = Real(0.5 * c.diameter_m[9] - 0.3 * d); }, "/grains/position_m[9]"},
       {[=](auto& c) { c.position_m[2 * 10 + 1] = Real(scene.cell.height_m + 1e-5); }, "/grains/position_m[10]"},
       {[](auto& c) { c.velocity_mps[2 * 11] = Real(nan); }, "/grains/velocity_mps[11]"},
+      {[](auto& c) { c.angular_velocity_radps[12] = Real(nan); }, "/grains/angular_velocity_radps[12]: nan rad/s"},
+      {[](auto& c) { c.angular_velocity_radps[13] = Real(-inf); }, "/grains/angular_velocity_radps[13]: -inf"},
       {[](auto& c) { c.contact_keys[2] = c.contact_keys[1]; }, "/contacts/keys[2]"},  // twice
       {[=](auto& c) { c.contact_keys.back() = grt::contact_key(int(n), int(n) + 1); }, "/contacts/keys[6]"},
       {[=](auto& c) { c.contact_keys.back() = grt::contact_key(90, int(n)); }, "/contacts/keys[6]"},
       {[](auto& c) { c.contact_keys.back() = grt::contact_key(90, 89); }, "/contacts/keys[6]"},  // j < i
       {[](auto& c) { c.contact_keys[0] = -5; }, "/contacts/keys[0]"},
       {[](auto& c) { c.contact_impulses[4] = nan; }, "/contacts/impulses[4]"},
+      {[](auto& c) { c.contact_tangential_impulses[5] = inf; }, "/contacts/tangential_impulses[5]: inf N s"},
+      {[](auto& c) { c.contact_tangential_impulses[6] = nan; }, "/contacts/tangential_impulses[6]"},
       {[](auto& c) { c.pressure_pa[3] = inf; }, "/gas/pressure_pa[0, 3]"},
       {[](auto& c) { c.pressure_pa[c.grid_nx + 2] = nan; }, "/gas/pressure_pa[1, 2]"},
       {[](auto& c) { c.solid_fraction[c.grid_nx] = Real(1.0); }, "/gas/solid_fraction[1, 0]"},
@@ -302,9 +329,15 @@ TEST(SnapshotChecks, ValuesAtTheEdgesOfWhatIsAllowedPass) {
   edges.position_m[2 * 2] = Real(0.5 * edges.diameter_m[2] - 0.1 * d);
   edges.solid_fraction[0] = Real(0.0);
   edges.contact_impulses[0] = 0.0;
+  // Spin and tangential impulses of either sign; none at all (a frictionless run) passes too.
+  edges.angular_velocity_radps[3] = Real(-1e4);
+  edges.contact_tangential_impulses[1] = -1e-6;
   edges.pressure_pa[0] = -0.5 * scene.gas.initial_pressure_Pa;  // half a vacuum
   edges.step = 0;
   edges.time_s = edges.last_dt_s = 0.0;  // a run interrupted before its first step
+  EXPECT_EQ(rejection(edges), "");
+  edges.angular_velocity_radps.clear();
+  edges.contact_tangential_impulses.clear();
   EXPECT_EQ(rejection(edges), "");
 }
 

@@ -35,9 +35,14 @@ void write_state(h5::File& file, const CheckpointState& state) {
   write_array(file, "/grains/position_m", state.position_m, {n, 2});
   write_array(file, "/grains/velocity_mps", state.velocity_mps, {n, 2});
   write_array(file, "/grains/diameter_m", state.diameter_m, {n});
+  if (!state.angular_velocity_radps.empty())
+    write_array(file, "/grains/angular_velocity_radps", state.angular_velocity_radps, {n});
   if (!state.grain_slot_order.empty()) write_array(file, "/grains/slot_order", state.grain_slot_order, {n});
   write_array(file, "/contacts/keys", state.contact_keys, {state.contact_keys.size()});
   write_array(file, "/contacts/impulses", state.contact_impulses, {state.contact_impulses.size()});
+  if (!state.contact_tangential_impulses.empty())
+    write_array(file, "/contacts/tangential_impulses", state.contact_tangential_impulses,
+                {state.contact_tangential_impulses.size()});
   if (!state.contact_colours.empty())
     write_array(file, "/contacts/colours", state.contact_colours, {state.contact_colours.size()});
   write_array(file, "/gas/pressure_pa", state.pressure_pa, {hsize_t(state.grid_ny), hsize_t(state.grid_nx)});
@@ -45,24 +50,28 @@ void write_state(h5::File& file, const CheckpointState& state) {
   write_array(file, "/rng/state", state.rng_state, {state.rng_state.size()});
 }
 
-void check_header(const h5::File& file) {
+/// Returns the file's checkpoint_format_version.
+int check_header(const h5::File& file) {
   if (!file.has_attribute("/", "format") || file.string_attribute("/", "format") != checkpoint_format_name)
     file.fail("", "not a grt-kokkos checkpoint");
   const int version = file.attribute<std::int32_t>("/", "checkpoint_format_version");
-  if (version != checkpoint_format_version)
+  if (version < oldest_checkpoint_format_version || version > checkpoint_format_version)
     file.fail("", "checkpoint_format_version " + std::to_string(version) + ", this program reads " +
+                      std::to_string(oldest_checkpoint_format_version) + " to " +
                       std::to_string(checkpoint_format_version));
   const std::string precision = file.string_attribute("/", "precision");
   if (precision != precision_name)
     file.fail("", "written in " + precision + " precision, this program is built for " + precision_name +
                       " (a restart would not continue bit for bit)");
+  return version;
 }
 
 void require_shape(const h5::File& file, const std::string& name, const h5::Shape& expected) {
   if (file.shape(name) != expected) file.fail(name, "unexpected shape");
 }
 
-CheckpointState read_state(const h5::File& file) {
+/// `version`: the file's checkpoint_format_version; version 1 has no friction datasets.
+CheckpointState read_state(const h5::File& file, int version) {
   CheckpointState state;
   state.step = file.attribute<std::int64_t>("/", "step");
   state.time_s = file.attribute<double>("/", "time_s");
@@ -77,9 +86,16 @@ CheckpointState read_state(const h5::File& file) {
   state.position_m = file.read<Real>("/grains/position_m");
   state.velocity_mps = file.read<Real>("/grains/velocity_mps");
   if (file.exists("/grains/slot_order")) state.grain_slot_order = file.read<std::int32_t>("/grains/slot_order");
+  const bool friction = version >= 2;
+  if (friction && file.exists("/grains/angular_velocity_radps")) {
+    require_shape(file, "/grains/angular_velocity_radps", {n});
+    state.angular_velocity_radps = file.read<Real>("/grains/angular_velocity_radps");
+  }
   state.contact_keys = file.read<std::int64_t>("/contacts/keys");
   state.contact_impulses = file.read<double>("/contacts/impulses");
   if (file.exists("/contacts/colours")) state.contact_colours = file.read<std::int32_t>("/contacts/colours");
+  if (friction && file.exists("/contacts/tangential_impulses"))
+    state.contact_tangential_impulses = file.read<double>("/contacts/tangential_impulses");
   const h5::Shape pressure_shape = file.shape("/gas/pressure_pa");
   if (pressure_shape.size() != 2) file.fail("/gas/pressure_pa", "expected a 2-D dataset");
   state.grid_ny = int(pressure_shape[0]);
@@ -98,8 +114,11 @@ void CheckpointState::validate() const {
   require_size("position_m", position_m.size(), 2 * n);
   require_size("velocity_mps", velocity_mps.size(), 2 * n);
   if (!grain_slot_order.empty()) require_size("grain_slot_order", grain_slot_order.size(), n);
+  if (!angular_velocity_radps.empty()) require_size("angular_velocity_radps", angular_velocity_radps.size(), n);
   require_size("contact_impulses", contact_impulses.size(), contact_keys.size());
   if (!contact_colours.empty()) require_size("contact_colours", contact_colours.size(), contact_keys.size());
+  if (!contact_tangential_impulses.empty())
+    require_size("contact_tangential_impulses", contact_tangential_impulses.size(), contact_keys.size());
   if (grid_nx < 0 || grid_ny < 0) throw std::invalid_argument("checkpoint grid size is negative");
   require_size("pressure_pa", pressure_pa.size(), std::size_t(grid_nx) * std::size_t(grid_ny));
   require_size("solid_fraction", solid_fraction.size(), std::size_t(grid_nx) * std::size_t(grid_ny));
@@ -119,8 +138,8 @@ void write_checkpoint(const std::string& path, const CheckpointState& state) {
 
 CheckpointState read_checkpoint(const std::string& path) {
   const h5::File file(path, h5::File::Mode::read_only);
-  check_header(file);
-  CheckpointState state = read_state(file);
+  const int version = check_header(file);
+  CheckpointState state = read_state(file, version);
   try {
     state.validate();
   } catch (const std::invalid_argument& error) {

@@ -12,8 +12,12 @@
 
 namespace grt {
 
-/// Root attribute checkpoint_format_version; a reader refuses other versions.
-inline constexpr int checkpoint_format_version = 1;
+/// Root attribute checkpoint_format_version of the files written. Version 2 added the grains'
+/// angular velocities and the contacts' tangential impulses (friction); a reader also reads
+/// version 1, as a state without them (ω = 0, no tangential impulses), and refuses any other.
+inline constexpr int checkpoint_format_version = 2;
+/// The oldest version a reader accepts.
+inline constexpr int oldest_checkpoint_format_version = 1;
 
 struct CheckpointState {
   std::int64_t step = 0;  ///< steps completed
@@ -24,6 +28,9 @@ struct CheckpointState {
   std::vector<Real> position_m;    ///< N·2, (x, y) per grain
   std::vector<Real> velocity_mps;  ///< N·2
   std::vector<Real> diameter_m;    ///< N
+  /// N (rad/s, counter-clockwise), or empty: every grain without spin (a frictionless run, or a
+  /// checkpoint of version 1).
+  std::vector<Real> angular_velocity_radps;
   /// N: the number of the grain in each slot of the simulation (its order of the grains in
   /// memory, which sorting changes); empty (a checkpoint of an earlier version): slot g, grain g.
   /// The arrays above, and the contact keys, are by grain number.
@@ -33,6 +40,9 @@ struct CheckpointState {
   /// it) per impulse.
   std::vector<std::int64_t> contact_keys;
   std::vector<double> contact_impulses;  ///< N·s, double as the contact solver holds them
+  /// One per key (N·s, along t = (−n_y, n_x)), or empty: no tangential impulses (frictionless,
+  /// or a checkpoint of version 1).
+  std::vector<double> contact_tangential_impulses;
   /// The colour of each contact in the Gauss–Seidel sweeps, which the next colouring starts
   /// from; empty where the scheme has none (or from a checkpoint written before colours were kept).
   std::vector<std::int32_t> contact_colours;
@@ -58,7 +68,8 @@ struct CheckpointState {
 void write_checkpoint(const std::string& path, const CheckpointState& state);
 
 /// Reads a checkpoint back. Throws FileError if the file is missing or unreadable, not a
-/// checkpoint, of another checkpoint_format_version or precision, or inconsistent.
+/// checkpoint, of a checkpoint_format_version outside [oldest_checkpoint_format_version,
+/// checkpoint_format_version], of another precision, or inconsistent.
 CheckpointState read_checkpoint(const std::string& path);
 
 }  // namespace grt

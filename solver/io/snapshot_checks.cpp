@@ -109,6 +109,11 @@ class SnapshotChecker {
         reject(element("/grains/velocity_mps", i),
                "(" + number(vx) + ", " + number(vy) + ") m/s, expected finite components");
     }
+    for (std::size_t i = 0; i < s_.angular_velocity_radps.size(); ++i) {
+      const double omega = double(s_.angular_velocity_radps[i]);
+      if (!std::isfinite(omega))
+        reject(element("/grains/angular_velocity_radps", i), number(omega) + " rad/s, expected a finite value");
+    }
   }
 
   void contacts() const {
@@ -129,6 +134,12 @@ class SnapshotChecker {
       const double impulse = s_.contact_impulses[c];
       if (!(std::isfinite(impulse) && impulse >= 0.0))
         reject(element("/contacts/impulses", c), number(impulse) + " N s, expected a finite impulse >= 0");
+    }
+    // Of either sign: the direction of t = (−n_y, n_x) decides it.
+    for (std::size_t c = 0; c < s_.contact_tangential_impulses.size(); ++c) {
+      const double impulse = s_.contact_tangential_impulses[c];
+      if (!std::isfinite(impulse))
+        reject(element("/contacts/tangential_impulses", c), number(impulse) + " N s, expected a finite impulse");
     }
     // A colour of the palette 0 .. (contacts sharing a grain), so below the contact count; two
     // adjacent contacts with one colour are mended by the next colouring (colour_contacts).

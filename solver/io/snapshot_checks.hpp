@@ -18,11 +18,11 @@ enum class SnapshotUse { restart, packing };
 
 /// Throws FileError "<path>: <dataset or attribute>[first bad index]: <value and what is allowed>"
 /// unless: step ≥ 0; time_s finite and ≥ 0; dt_s finite and > 0 (≥ 0 for a packing); last_dt_s
-/// finite and ≥ 0; every position and velocity finite; every diameter > 0 and within the
-/// scene's polydispersity around its mean; every grain inside the cell, overlapping a wall by at
-/// most contacts.max_overlap_d; contact keys strictly increasing, each naming an existing grain
-/// and a later grain or a wall; impulses finite and ≥ 0; the gas pressure P₀ + p′ finite and > 0;
-/// solid fractions finite and in [0, 1).
+/// finite and ≥ 0; every position, velocity and angular velocity finite; every diameter > 0 and
+/// within the scene's polydispersity around its mean; every grain inside the cell, overlapping a
+/// wall by at most contacts.max_overlap_d; contact keys strictly increasing, each naming an
+/// existing grain and a later grain or a wall; impulses finite and ≥ 0; tangential impulses
+/// finite; the gas pressure P₀ + p′ finite and > 0; solid fractions finite and in [0, 1).
 void check_snapshot_values(const CheckpointState& state, const Scene& scene, const std::string& path, SnapshotUse use);
 
 }  // namespace grt

@@ -12,9 +12,11 @@ CheckpointState checkpoint_of(const SimulationSnapshot& s, const NodeGrid& grid,
   c.position_m = s.position_m;
   c.velocity_mps = s.velocity_mps;
   c.diameter_m = s.diameter_m;
+  c.angular_velocity_radps = s.angular_velocity_radps;
   c.grain_slot_order.assign(s.slot_order.begin(), s.slot_order.end());
   c.contact_keys = s.contacts.key;
   c.contact_impulses = s.contacts.impulse_Ns;
+  c.contact_tangential_impulses = s.contacts.tangential_impulse_Ns;
   c.contact_colours.assign(s.contacts.colour.begin(), s.contacts.colour.end());
   c.grid_nx = gas ? grid.nx : 0;
   c.grid_ny = gas ? grid.ny : 0;
@@ -34,9 +36,11 @@ SimulationSnapshot snapshot_of(const CheckpointState& c) {
   s.position_m = c.position_m;
   s.velocity_mps = c.velocity_mps;
   s.diameter_m = c.diameter_m;
+  s.angular_velocity_radps = c.angular_velocity_radps;
   s.slot_order.assign(c.grain_slot_order.begin(), c.grain_slot_order.end());
   s.contacts.key = c.contact_keys;
   s.contacts.impulse_Ns = c.contact_impulses;
+  s.contacts.tangential_impulse_Ns = c.contact_tangential_impulses;
   s.contacts.colour.assign(c.contact_colours.begin(), c.contact_colours.end());
   s.overpressure_Pa = c.pressure_pa;
   s.solid_fraction = c.solid_fraction;

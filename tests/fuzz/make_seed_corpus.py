@@ -175,6 +175,19 @@ def key(i, j):
     return (i << 32) | j
 
 
+def with_friction(edit=None, grains=0, contacts=0):
+    """A frictional checkpoint of version 2 (Checkpoint.*, tests/test_output.cpp): spin and tangential
+    impulses added (with `grains` and `contacts` more values than the file has), then `edit`."""
+    def add(f):
+        f.attrs.create("checkpoint_format_version", 2, dtype="<i4")
+        n, m = f["grains/diameter_m"].shape[0] + grains, f["contacts/keys"].shape[0] + contacts
+        f.create_dataset("grains/angular_velocity_radps", data=np.linspace(-40.0, 40.0, n).astype(f["grains/diameter_m"].dtype))
+        f.create_dataset("contacts/tangential_impulses", data=np.linspace(-1e-9, 1e-9, m))
+        if edit:
+            edit(f)
+    return add
+
+
 def snapshot_seeds(checkpoint, packing, output):
     shutil.copyfile(checkpoint, seed_path("snapshot", "real-checkpoint"))
     shutil.copyfile(packing, seed_path("snapshot", "real-packing"))
@@ -228,6 +241,14 @@ def snapshot_seeds(checkpoint, packing, output):
         "version-99": set_attribute("checkpoint_format_version", 99, dtype="<i4"),
         "another-format": set_attribute("format", "something else"),
         "float-precision": set_attribute("precision", "float"),
+        # friction (issue 31): checkpoint_format_version 2
+        "friction": with_friction(),
+        "angular-velocity-is-nan": with_friction(set_value("grains/angular_velocity_radps", 7, NAN)),
+        "tangential-impulse-is-infinite": with_friction(set_value("contacts/tangential_impulses", 2, -INF)),
+        "angular-velocities-one-short": with_friction(grains=-1),
+        "one-tangential-impulse-too-many": with_friction(contacts=1),
+        "version-1-with-friction": with_friction(set_attribute("checkpoint_format_version", 1, dtype="<i4")),
+        "version-3": with_friction(set_attribute("checkpoint_format_version", 3, dtype="<i4")),
     }
     for name, edit in edits.items():
         edited_copy(checkpoint, "snapshot", name, edit)
