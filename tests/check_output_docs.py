@@ -22,7 +22,7 @@ import numpy as np
 AXIS_NAMES = {"F": "frame", "A": "frame", "S": "step", "N": "grain", "ny": "j", "nx": "i", "nk": "k", "P": "phase",
               "2": "component x|y"}
 VIEWED = ("/fields/solid_fraction", "/fields/pressure", "/fields/grain_velocity", "/particles/position",
-          "/particles/velocity")
+          "/particles/velocity", "/particles/angular_velocity")
 
 
 def documented_datasets(markdown):

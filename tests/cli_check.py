@@ -26,7 +26,8 @@ import numpy as np
 TINY = ["--set", "cell.width_m=0.003", "--set", "cell.height_m=0.004", "--set", "grains.count=150", "--set",
         "time.end_s=0.004", "--set", "output.frame_interval_s=0.002"]
 PHYSICS = ["fields/solid_fraction", "fields/pressure", "fields/grain_velocity", "particles/position",
-           "particles/velocity", "time", "step", "stats/dt_s", "stats/gas_content_Pa_m2"]
+           "particles/velocity", "particles/angular_velocity", "time", "step", "stats/dt_s",
+           "stats/gas_content_Pa_m2"]
 
 
 def fail(message):

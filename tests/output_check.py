@@ -91,7 +91,7 @@ def check_grains(grid, directory, files):
         if values.shape[0] != count:
             fail("grains attribute %s: %d values for %d points" % (attribute.get("Name"), values.shape[0], count))
         names.add(attribute.get("Name"))
-    if names != {"velocity", "diameter"}:
+    if names != {"velocity", "angular_velocity", "diameter"}:
         fail("grains: attributes %s" % sorted(names))
     return count
 

@@ -4,10 +4,11 @@
 
 For each of XDMFReader, Xdmf3ReaderS and Xdmf3ReaderT, in a pvpython of its own (so that a
 reader that crashes is reported by name, with its exit status): the time steps must be /time,
-every frame must hold a grain point set with the arrays velocity and diameter and a node grid
-with solid_fraction, pressure and grain_velocity, and the points, the grid's origin and spacing
-and every value must equal the HDF5 datasets bit for bit (the readers copy the values, they
-compute nothing). Exit status 0 on success, 77 (ctest's skip) without pvpython, else 1.
+every frame must hold a grain point set with the arrays velocity, angular_velocity and diameter
+and a node grid with solid_fraction, pressure and grain_velocity, and the points, the grid's
+origin and spacing and every value must equal the HDF5 datasets bit for bit (the readers copy
+the values, they compute nothing). Exit status 0 on success, 77 (ctest's skip) without
+pvpython, else 1.
 """
 
 import os
@@ -16,7 +17,7 @@ import subprocess
 import sys
 
 READERS = ("XDMFReader", "Xdmf3ReaderS", "Xdmf3ReaderT")
-GRAIN_ARRAYS = {"velocity", "diameter"}
+GRAIN_ARRAYS = {"velocity", "angular_velocity", "diameter"}
 FIELD_ARRAYS = {"solid_fraction", "pressure", "grain_velocity"}
 SKIP = 77
 
@@ -90,6 +91,7 @@ def check_in_paraview(reader_name, xmf):
             same("grain positions (z)", points[:, 2], np.zeros(len(position)))
             values = arrays(grains, GRAIN_ARRAYS, "grains")
             same("velocity", values["velocity"], h5["particles/velocity"][frame])
+            same("angular_velocity", values["angular_velocity"], h5["particles/angular_velocity"][frame])
             same("diameter", values["diameter"], h5["particles/diameter"][()])
 
             if tuple(fields.GetDimensions()) != (nx, ny, 1):

@@ -70,12 +70,12 @@ grt::OutputSetup sample_setup(const std::vector<Real>& diameter_m) {
 /// Appends the synthetic frames (all, or `frames` of them); `poisoned_frame` gets a NaN.
 void write_frames(grt::OutputFile& out, std::size_t frames, int poisoned_frame = -1) {
   const std::vector<double> pressure(std::size_t(nx) * ny, 101325.0);
-  const std::vector<Real> node_velocity(2 * pressure.size()), grains(2 * 3);
+  const std::vector<Real> node_velocity(2 * pressure.size()), grains(2 * 3), spin(3);
   for (std::size_t f = 0; f < frames; ++f) {
     std::vector<Real> rho = solid_fraction(int(f));
     if (int(f) == poisoned_frame) rho[nx + 3] = std::numeric_limits<Real>::quiet_NaN();
     out.append_frame(
-        {0.01 * double(f) + 1e-9, std::int64_t(100 * f + 3), rho, pressure, node_velocity, grains, grains});
+        {0.01 * double(f) + 1e-9, std::int64_t(100 * f + 3), rho, pressure, node_velocity, grains, grains, spin});
   }
 }
 

@@ -86,7 +86,7 @@ struct SampleRun {
 struct SampleFrame {
   double time_s;
   std::int64_t step;
-  std::vector<Real> solid_fraction, grain_velocity, position, velocity;
+  std::vector<Real> solid_fraction, grain_velocity, position, velocity, angular_velocity;
   std::vector<double> pressure;
 
   SampleFrame(const SampleRun& run, int frame)
@@ -96,6 +96,7 @@ struct SampleFrame {
         grain_velocity(uniform<Real>(2 * run.grid.node_count(), -0.1, 0.1, 20 + frame)),
         position(uniform<Real>(2 * run.diameter_m.size(), 0.0, 4e-3, 30 + frame)),
         velocity(uniform<Real>(2 * run.diameter_m.size(), -0.2, 0.2, 40 + frame)),
+        angular_velocity(uniform<Real>(run.diameter_m.size(), -300.0, 300.0, 60 + frame)),
         pressure(uniform<double>(run.grid.node_count(), 101325.0 - 300.0, 101325.0 + 300.0, 50 + frame)) {}
 
   grt::OutputFrame view() const {
@@ -107,6 +108,7 @@ struct SampleFrame {
     f.grain_velocity_mps = grain_velocity;
     f.position_m = position;
     f.velocity_mps = velocity;
+    f.angular_velocity_radps = angular_velocity;
     return f;
   }
 };
@@ -190,6 +192,7 @@ TEST(OutputFile, WritesFramesWithTheDocumentedShapesAndValues) {
   EXPECT_EQ(file.shape("/fields/grain_velocity"), (Shape{3, ny, nx, 2}));
   EXPECT_EQ(file.shape("/particles/position"), (Shape{3, n, 2}));
   EXPECT_EQ(file.shape("/particles/velocity"), (Shape{3, n, 2}));
+  EXPECT_EQ(file.shape("/particles/angular_velocity"), (Shape{3, n}));
   EXPECT_EQ(file.shape("/particles/diameter"), (Shape{n}));
   for (int f = 0; f < 3; ++f) {
     const SampleFrame expected(run, f);
@@ -198,12 +201,14 @@ TEST(OutputFile, WritesFramesWithTheDocumentedShapesAndValues) {
     EXPECT_TRUE(same_bits(frame_row<Real>(file, "/fields/grain_velocity", f, 2 * nx * ny), expected.grain_velocity));
     EXPECT_TRUE(same_bits(frame_row<Real>(file, "/particles/position", f, 2 * n), expected.position));
     EXPECT_TRUE(same_bits(frame_row<Real>(file, "/particles/velocity", f, 2 * n), expected.velocity));
+    EXPECT_TRUE(same_bits(frame_row<Real>(file, "/particles/angular_velocity", f, n), expected.angular_velocity));
     EXPECT_EQ(file.read<double>("/time")[f], expected.time_s);
     EXPECT_EQ(file.read<std::int64_t>("/step")[f], expected.step);
   }
   EXPECT_TRUE(same_bits(file.read<Real>("/particles/diameter"), run.diameter_m));
   EXPECT_EQ(file.string_attribute("/fields/pressure", "units"), "Pa");
   EXPECT_EQ(file.string_attribute("/particles/velocity", "units"), "m/s");
+  EXPECT_EQ(file.string_attribute("/particles/angular_velocity", "units"), "rad/s");
 }
 
 TEST(OutputFile, WritesTheRunAndGridAttributes) {
@@ -344,6 +349,20 @@ TEST(OutputFile, RejectsArraysOfTheWrongSizeBeforeWritingAnything) {
       FAIL() << "a short velocity array was accepted";
     } catch (const grt::FileError& error) {
       EXPECT_NE(std::string(error.what()).find("/particles/velocity"), std::string::npos) << error.what();
+    }
+    // Spin of another grain count, or none: a frictionless run writes ω = 0, not nothing.
+    for (const std::size_t size : {run.diameter_m.size() + 1, std::size_t(0)}) {
+      auto spin = frame.view();
+      spin.angular_velocity_radps.size = size;
+      try {
+        out.append_frame(spin);
+        ADD_FAILURE() << "an angular velocity array of " << size << " values was accepted";
+      } catch (const grt::FileError& error) {
+        EXPECT_NE(std::string(error.what())
+                      .find("/particles/angular_velocity: expected 7 values, got " + std::to_string(size)),
+                  std::string::npos)
+            << error.what();
+      }
     }
     auto stats = sample_stats(0, 2);  // two phase times for three phases
     EXPECT_THROW(out.append_step_stats(stats), grt::FileError);

@@ -237,6 +237,8 @@ void OutputFile::write_header(const OutputSetup& setup) {
                         "grain centres, (frame, grain, component x|y)");
   datasets.create<Real>("/particles/velocity", {n, vector_components}, "m/s",
                         "grain velocities, (frame, grain, component x|y)");
+  datasets.create<Real>("/particles/angular_velocity", {n}, "rad/s",
+                        "grain angular velocities, counter-clockwise positive, (frame, grain)");
 
   datasets.create<std::int64_t>("/stats/step", {}, "1", "time step number, (step)");
   datasets.create<double>("/stats/time_s", {}, "s", "simulated time at the end of the step, (step)");
@@ -274,12 +276,14 @@ void OutputFile::append_frame(const OutputFrame& frame) {
   datasets.check_size("/fields/grain_velocity", frame.grain_velocity_mps.size, nodes * vectors);
   datasets.check_size("/particles/position", frame.position_m.size, grain_count_ * vectors);
   datasets.check_size("/particles/velocity", frame.velocity_mps.size, grain_count_ * vectors);
+  datasets.check_size("/particles/angular_velocity", frame.angular_velocity_radps.size, grain_count_);
 
   datasets.append("/fields/solid_fraction", frame.solid_fraction.data, 1);
   datasets.append("/fields/pressure", frame.pressure_pa.data, 1);
   datasets.append("/fields/grain_velocity", frame.grain_velocity_mps.data, 1);
   datasets.append("/particles/position", frame.position_m.data, 1);
   datasets.append("/particles/velocity", frame.velocity_mps.data, 1);
+  datasets.append("/particles/angular_velocity", frame.angular_velocity_radps.data, 1);
   if (write_xdmf_)
     for (const XdmfFrameView& v : xdmf_frame_views(times_s_.size(), grid_, grain_count_))
       file_->create_row_view(v.view, v.source, times_s_.size(), to_shape(v.shape));

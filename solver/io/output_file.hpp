@@ -71,11 +71,12 @@ struct OutputSetup {
 struct OutputFrame {
   double time_s = 0.0;
   std::int64_t step = 0;
-  ArrayRef<Real> solid_fraction;      ///< ny·nx
-  ArrayRef<double> pressure_pa;       ///< ny·nx, absolute pressure P (not P − P₀)
-  ArrayRef<Real> grain_velocity_mps;  ///< ny·nx·2, the node field u
-  ArrayRef<Real> position_m;          ///< N·2
-  ArrayRef<Real> velocity_mps;        ///< N·2
+  ArrayRef<Real> solid_fraction;          ///< ny·nx
+  ArrayRef<double> pressure_pa;           ///< ny·nx, absolute pressure P (not P − P₀)
+  ArrayRef<Real> grain_velocity_mps;      ///< ny·nx·2, the node field u
+  ArrayRef<Real> position_m;              ///< N·2
+  ArrayRef<Real> velocity_mps;            ///< N·2
+  ArrayRef<Real> angular_velocity_radps;  ///< N (rad/s, counter-clockwise)
 };
 
 /// Solver statistics of one time step (one row of /stats).

@@ -84,6 +84,7 @@ class Writer {
     write_view(frame, "/particles/position");
     out_ << "    </Geometry>\n";
     write_attribute("velocity", "Vector", frame, "/particles/velocity");
+    write_attribute("angular_velocity", "Scalar", frame, "/particles/angular_velocity");
     out_ << "    <Attribute Name=\"diameter\" AttributeType=\"Scalar\" Center=\"Node\">\n";
     write_dataset("/particles/diameter", {n}, series_.real_bytes);
     out_ << "    </Attribute>\n"
@@ -145,7 +146,8 @@ std::vector<XdmfFrameView> xdmf_frame_views(std::size_t frame, const OutputGrid&
                                                                      {"/fields/pressure", {1, ny, nx}},
                                                                      {"/fields/grain_velocity", {1, ny, nx, 2}},
                                                                      {"/particles/position", {grain_count, 2}},
-                                                                     {"/particles/velocity", {grain_count, 2}}})
+                                                                     {"/particles/velocity", {grain_count, 2}},
+                                                                     {"/particles/angular_velocity", {grain_count}}})
     views.push_back({prefix + source, source, shape});
   return views;
 }

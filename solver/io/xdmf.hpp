@@ -1,12 +1,13 @@
 #pragma once
 // The XDMF sidecar of an output file (run.xmf beside run.h5): light XML that tells ParaView
 // (its "XDMF Reader") and VisIt how to read the HDF5 datasets as a time series. Two temporal
-// collections with one grid per frame: "grains", a Polyvertex point set with velocity and
-// diameter, and "fields", the node grid as a 3DCoRectMesh one node thick with solid_fraction,
-// pressure and grain_velocity. Every array of a frame is a plain HDF DataItem naming that frame's
-// view (/xdmf/frame_<k>/...), a virtual dataset that reads as row k of the (frames, ...) dataset:
-// ParaView's Xdmf3 readers cannot read HyperSlab DataItems (5.11 crashes on them), and views read
-// the same in all three of its XDMF readers. The sidecar and the views hold no data.
+// collections with one grid per frame: "grains", a Polyvertex point set with velocity,
+// angular_velocity and diameter, and "fields", the node grid as a 3DCoRectMesh one node thick
+// with solid_fraction, pressure and grain_velocity. Every array of a frame is a plain HDF
+// DataItem naming that frame's view (/xdmf/frame_<k>/...), a virtual dataset that reads as row k
+// of the (frames, ...) dataset: ParaView's Xdmf3 readers cannot read HyperSlab DataItems (5.11
+// crashes on them), and views read the same in all three of its XDMF readers. The sidecar and
+// the views hold no data.
 // docs/output-format.md shows it.
 
 #include <string>

@@ -170,9 +170,11 @@ class Run {
 
   void write_frame() {
     io_.time("output", [&] {
-      const HostFrame f = sampler_.sample(*sim_);
+      HostFrame f = sampler_.sample(*sim_);
+      // Until the sampler fills the grains' spin (friction, issue 31) a frame has none: ω = 0.
+      if (f.angular_velocity_radps.empty()) f.angular_velocity_radps.assign(output_->grain_count(), Real(0));
       output_->append_frame({sim_->time_s(), sim_->step(), f.solid_fraction, f.pressure_Pa, f.grain_velocity_mps,
-                             f.position_m, f.velocity_mps});
+                             f.position_m, f.velocity_mps, f.angular_velocity_radps});
     });
     frames_.advance_past(sim_->time_s());
     last_frame_step_ = sim_->step();
