@@ -720,12 +720,18 @@ TEST(Checkpoint, RoundTripIsBitwise) {
   expect_bitwise_equal(grt::read_checkpoint(path), empty);
 }
 
+/// sample_state without spin and tangential impulses, as a frictionless run has them.
+grt::CheckpointState frictionless_state(std::size_t grains, unsigned seed) {
+  grt::CheckpointState s = sample_state(grains, seed);
+  s.angular_velocity_radps.clear();
+  s.contact_tangential_impulses.clear();
+  return s;
+}
+
 TEST(Checkpoint, AFrictionlessStateHasNoFrictionDatasetsAndReadsBackWithout) {
   TemporaryDirectory dir;
   const std::string path = dir.file("ckpt.h5");
-  auto state = sample_state(20, 4);
-  state.angular_velocity_radps.clear();
-  state.contact_tangential_impulses.clear();
+  const auto state = frictionless_state(20, 4);
   grt::write_checkpoint(path, state);
   {
     const grt::h5::File file(path, grt::h5::File::Mode::read_only);
@@ -753,9 +759,7 @@ TEST(Checkpoint, AVersionOneFileReadsAsAStateWithoutSpinOrTangentialImpulses) {
   TemporaryDirectory dir;
   // A checkpoint as version 1 wrote it: the layout of version 2 without the friction datasets.
   const std::string path = dir.file("v1.ckpt");
-  auto state = sample_state(12, 6);
-  state.angular_velocity_radps.clear();
-  state.contact_tangential_impulses.clear();
+  const auto state = frictionless_state(12, 6);
   grt::write_checkpoint(path, state);
   set_checkpoint_version(path, 1);
   expect_bitwise_equal(grt::read_checkpoint(path), state);

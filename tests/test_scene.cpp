@@ -62,6 +62,17 @@ grt::SceneError error_of(const std::string& text, const std::vector<std::string>
   return grt::SceneError("", "", "");
 }
 
+/// The SceneError that validate_scene throws; a test failure if there is none.
+grt::SceneError validation_error_of(const grt::Scene& scene) {
+  try {
+    grt::validate_scene(scene);
+  } catch (const grt::SceneError& error) {
+    return error;
+  }
+  ADD_FAILURE() << "no SceneError for\n" << grt::to_toml(scene);
+  return grt::SceneError("", "", "");
+}
+
 TEST(Scene, KeysNotGivenTakeTheDocumentedDefaults) {
   const grt::Scene scene = grt::parse_scene(valid_scene_with().text, "test.toml");
   EXPECT_EQ(scene.cell.width_m, 0.012);
@@ -237,13 +248,9 @@ TEST(Scene, FrictionNeedsTheApgdSchemeTheSweepsAreFrictionless) {
   grt::Scene in_code = grt::default_scene();
   in_code.contacts.scheme = grt::ContactScheme::jacobi;
   in_code.contacts.wall_friction = 0.3;
-  try {
-    grt::validate_scene(in_code);
-    ADD_FAILURE() << "no SceneError";
-  } catch (const grt::SceneError& error) {
-    EXPECT_EQ(error.key(), "contacts.wall_friction");
-    EXPECT_TRUE(contains(error.what(), "frictionless")) << error.what();
-  }
+  const grt::SceneError error = validation_error_of(in_code);
+  EXPECT_EQ(error.key(), "contacts.wall_friction");
+  EXPECT_TRUE(contains(error.what(), "frictionless")) << error.what();
 }
 
 TEST(Scene, AFixedTimeStepNeedsNoAdaptiveBounds) {
@@ -369,13 +376,9 @@ TEST(Scene, ValidateSceneChecksScenesBuiltInCode) {
   EXPECT_THROW(grt::validate_scene(scene), grt::SceneError);
   scene.grains.seed = 1;
   scene.contacts.overlap_recovery = 0.0;
-  try {
-    grt::validate_scene(scene);
-    ADD_FAILURE() << "no SceneError";
-  } catch (const grt::SceneError& error) {
-    EXPECT_EQ(error.key(), "contacts.overlap_recovery");
-    EXPECT_EQ(error.where(), "scene built in code");
-  }
+  const grt::SceneError error = validation_error_of(scene);
+  EXPECT_EQ(error.key(), "contacts.overlap_recovery");
+  EXPECT_EQ(error.where(), "scene built in code");
 }
 
 TEST(Scene, AFileThatCannotBeReadIsASceneError) {
