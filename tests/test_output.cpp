@@ -86,7 +86,7 @@ struct SampleRun {
 struct SampleFrame {
   double time_s;
   std::int64_t step;
-  std::vector<Real> solid_fraction, grain_velocity, position, velocity;
+  std::vector<Real> solid_fraction, grain_velocity, position, velocity, angular_velocity;
   std::vector<double> pressure;
 
   SampleFrame(const SampleRun& run, int frame)
@@ -96,6 +96,7 @@ struct SampleFrame {
         grain_velocity(uniform<Real>(2 * run.grid.node_count(), -0.1, 0.1, 20 + frame)),
         position(uniform<Real>(2 * run.diameter_m.size(), 0.0, 4e-3, 30 + frame)),
         velocity(uniform<Real>(2 * run.diameter_m.size(), -0.2, 0.2, 40 + frame)),
+        angular_velocity(uniform<Real>(run.diameter_m.size(), -300.0, 300.0, 60 + frame)),
         pressure(uniform<double>(run.grid.node_count(), 101325.0 - 300.0, 101325.0 + 300.0, 50 + frame)) {}
 
   grt::OutputFrame view() const {
@@ -107,6 +108,7 @@ struct SampleFrame {
     f.grain_velocity_mps = grain_velocity;
     f.position_m = position;
     f.velocity_mps = velocity;
+    f.angular_velocity_radps = angular_velocity;
     return f;
   }
 };
@@ -190,6 +192,7 @@ TEST(OutputFile, WritesFramesWithTheDocumentedShapesAndValues) {
   EXPECT_EQ(file.shape("/fields/grain_velocity"), (Shape{3, ny, nx, 2}));
   EXPECT_EQ(file.shape("/particles/position"), (Shape{3, n, 2}));
   EXPECT_EQ(file.shape("/particles/velocity"), (Shape{3, n, 2}));
+  EXPECT_EQ(file.shape("/particles/angular_velocity"), (Shape{3, n}));
   EXPECT_EQ(file.shape("/particles/diameter"), (Shape{n}));
   for (int f = 0; f < 3; ++f) {
     const SampleFrame expected(run, f);
@@ -198,12 +201,14 @@ TEST(OutputFile, WritesFramesWithTheDocumentedShapesAndValues) {
     EXPECT_TRUE(same_bits(frame_row<Real>(file, "/fields/grain_velocity", f, 2 * nx * ny), expected.grain_velocity));
     EXPECT_TRUE(same_bits(frame_row<Real>(file, "/particles/position", f, 2 * n), expected.position));
     EXPECT_TRUE(same_bits(frame_row<Real>(file, "/particles/velocity", f, 2 * n), expected.velocity));
+    EXPECT_TRUE(same_bits(frame_row<Real>(file, "/particles/angular_velocity", f, n), expected.angular_velocity));
     EXPECT_EQ(file.read<double>("/time")[f], expected.time_s);
     EXPECT_EQ(file.read<std::int64_t>("/step")[f], expected.step);
   }
   EXPECT_TRUE(same_bits(file.read<Real>("/particles/diameter"), run.diameter_m));
   EXPECT_EQ(file.string_attribute("/fields/pressure", "units"), "Pa");
   EXPECT_EQ(file.string_attribute("/particles/velocity", "units"), "m/s");
+  EXPECT_EQ(file.string_attribute("/particles/angular_velocity", "units"), "rad/s");
 }
 
 TEST(OutputFile, WritesTheRunAndGridAttributes) {
@@ -344,6 +349,20 @@ TEST(OutputFile, RejectsArraysOfTheWrongSizeBeforeWritingAnything) {
       FAIL() << "a short velocity array was accepted";
     } catch (const grt::FileError& error) {
       EXPECT_NE(std::string(error.what()).find("/particles/velocity"), std::string::npos) << error.what();
+    }
+    // Spin of another grain count, or none: a frictionless run writes ω = 0, not nothing.
+    for (const std::size_t size : {run.diameter_m.size() + 1, std::size_t(0)}) {
+      auto spin = frame.view();
+      spin.angular_velocity_radps.size = size;
+      try {
+        out.append_frame(spin);
+        ADD_FAILURE() << "an angular velocity array of " << size << " values was accepted";
+      } catch (const grt::FileError& error) {
+        EXPECT_NE(std::string(error.what())
+                      .find("/particles/angular_velocity: expected 7 values, got " + std::to_string(size)),
+                  std::string::npos)
+            << error.what();
+      }
     }
     auto stats = sample_stats(0, 2);  // two phase times for three phases
     EXPECT_THROW(out.append_step_stats(stats), grt::FileError);
@@ -647,9 +666,16 @@ grt::CheckpointState sample_state(std::size_t grains, unsigned seed) {
     for (int k = 0; k < 4; ++k) s.velocity_mps[k] = special[k];
     std::memcpy(&s.velocity_mps[4], &quiet_nan_with_payload, sizeof(Real));
   }
+  s.angular_velocity_radps = uniform<Real>(grains, -300.0, 300.0, seed + 3);
+  if (grains >= 3) {
+    s.angular_velocity_radps[0] = -Real(0);
+    s.angular_velocity_radps[1] = std::numeric_limits<Real>::denorm_min();
+    s.angular_velocity_radps[2] = std::numeric_limits<Real>::max();
+  }
   s.last_dt_s = 1.5e-5;
   s.contact_keys = {-1, 0, 42, std::numeric_limits<std::int64_t>::max(), std::numeric_limits<std::int64_t>::min()};
   s.contact_impulses = uniform<double>(5, 0.0, 1e-9, seed + 5);
+  s.contact_tangential_impulses = {-3e-10, -0.0, std::nextafter(1e-9, 0.0), 0.0, 4.9406564584124654e-324};
   s.contact_colours = {0, 3, 1, std::numeric_limits<std::int32_t>::max(), 2};
   s.grid_nx = 6;
   s.grid_ny = 3;
@@ -667,9 +693,11 @@ void expect_bitwise_equal(const grt::CheckpointState& a, const grt::CheckpointSt
   EXPECT_TRUE(same_bits(a.position_m, b.position_m));
   EXPECT_TRUE(same_bits(a.velocity_mps, b.velocity_mps));
   EXPECT_TRUE(same_bits(a.diameter_m, b.diameter_m));
+  EXPECT_TRUE(same_bits(a.angular_velocity_radps, b.angular_velocity_radps));
   EXPECT_TRUE(same_bits(a.last_dt_s, b.last_dt_s));
   EXPECT_TRUE(same_bits(a.contact_keys, b.contact_keys));
   EXPECT_TRUE(same_bits(a.contact_impulses, b.contact_impulses));
+  EXPECT_TRUE(same_bits(a.contact_tangential_impulses, b.contact_tangential_impulses));
   EXPECT_EQ(a.contact_colours, b.contact_colours);
   EXPECT_EQ(a.grid_nx, b.grid_nx);
   EXPECT_EQ(a.grid_ny, b.grid_ny);
@@ -690,6 +718,80 @@ TEST(Checkpoint, RoundTripIsBitwise) {
   const grt::CheckpointState empty;  // no grains, no contacts, gas off
   grt::write_checkpoint(path, empty);
   expect_bitwise_equal(grt::read_checkpoint(path), empty);
+}
+
+/// sample_state without spin and tangential impulses, as a frictionless run has them.
+grt::CheckpointState frictionless_state(std::size_t grains, unsigned seed) {
+  grt::CheckpointState s = sample_state(grains, seed);
+  s.angular_velocity_radps.clear();
+  s.contact_tangential_impulses.clear();
+  return s;
+}
+
+TEST(Checkpoint, AFrictionlessStateHasNoFrictionDatasetsAndReadsBackWithout) {
+  TemporaryDirectory dir;
+  const std::string path = dir.file("ckpt.h5");
+  const auto state = frictionless_state(20, 4);
+  grt::write_checkpoint(path, state);
+  {
+    const grt::h5::File file(path, grt::h5::File::Mode::read_only);
+    EXPECT_EQ(file.attribute<std::int32_t>("/", "checkpoint_format_version"), 2);
+    EXPECT_FALSE(file.exists("/grains/angular_velocity_radps"));
+    EXPECT_FALSE(file.exists("/contacts/tangential_impulses"));
+  }
+  expect_bitwise_equal(grt::read_checkpoint(path), state);
+
+  // With friction: (N,) and (M,), beside their grains and contacts.
+  grt::write_checkpoint(path, sample_state(20, 4));
+  const grt::h5::File file(path, grt::h5::File::Mode::read_only);
+  EXPECT_EQ(file.shape("/grains/angular_velocity_radps"), (grt::h5::Shape{20}));
+  EXPECT_EQ(file.shape("/contacts/tangential_impulses"), (grt::h5::Shape{5}));
+}
+
+/// Sets the root attribute checkpoint_format_version of an existing checkpoint.
+void set_checkpoint_version(const std::string& path, std::int32_t version) {
+  grt::h5::File file(path, grt::h5::File::Mode::read_write);
+  file.set_attribute<std::int32_t>("/", "checkpoint_format_version", version);
+  file.close();
+}
+
+TEST(Checkpoint, AVersionOneFileReadsAsAStateWithoutSpinOrTangentialImpulses) {
+  TemporaryDirectory dir;
+  // A checkpoint as version 1 wrote it: the layout of version 2 without the friction datasets.
+  const std::string path = dir.file("v1.ckpt");
+  const auto state = frictionless_state(12, 6);
+  grt::write_checkpoint(path, state);
+  set_checkpoint_version(path, 1);
+  expect_bitwise_equal(grt::read_checkpoint(path), state);
+
+  // Version 1 has no friction datasets: any there are not read as its state.
+  const std::string edited = dir.file("v1-edited.ckpt");
+  grt::write_checkpoint(edited, sample_state(12, 6));
+  set_checkpoint_version(edited, 1);
+  const grt::CheckpointState read = grt::read_checkpoint(edited);
+  EXPECT_TRUE(read.angular_velocity_radps.empty());
+  EXPECT_TRUE(read.contact_tangential_impulses.empty());
+  expect_bitwise_equal(read, state);
+}
+
+TEST(Checkpoint, AFrictionDatasetOfAnotherSizeIsRefused) {
+  TemporaryDirectory dir;
+  const std::string path = dir.file("ckpt.h5");
+  for (const std::string dataset : {"/grains/angular_velocity_radps", "/contacts/tangential_impulses"}) {
+    SCOPED_TRACE(dataset);
+    grt::write_checkpoint(path, sample_state(12, 6));
+    {
+      grt::h5::File file(path, grt::h5::File::Mode::read_write);
+      file.remove(dataset);
+      const std::vector<double> three{1.0, 2.0, 3.0};
+      if (dataset == "/grains/angular_velocity_radps")
+        file.write<Real>(dataset, std::vector<Real>(three.begin(), three.end()).data(), {3});
+      else
+        file.write<double>(dataset, three.data(), {3});
+      file.close();
+    }
+    EXPECT_THROW(grt::read_checkpoint(path), grt::FileError);
+  }
 }
 
 TEST(Checkpoint, AFailedRenameLeavesTheTargetAndNoTemporaryFile) {
@@ -753,6 +855,12 @@ TEST(Checkpoint, RejectsInconsistentStatesBeforeTouchingTheFile) {
   state = sample_state(10, 3);
   state.grid_nx = 7;
   EXPECT_THROW(grt::write_checkpoint(path, state), std::invalid_argument);
+  state = sample_state(10, 3);
+  state.angular_velocity_radps.pop_back();
+  EXPECT_THROW(grt::write_checkpoint(path, state), std::invalid_argument);
+  state = sample_state(10, 3);
+  state.contact_tangential_impulses.push_back(0);
+  EXPECT_THROW(grt::write_checkpoint(path, state), std::invalid_argument);
   EXPECT_FALSE(fs::exists(path));
   EXPECT_FALSE(fs::exists(path + ".tmp"));
 }
@@ -771,6 +879,21 @@ TEST(Checkpoint, RefusesFilesOfAnotherVersionOrKind) {
     FAIL() << "read a checkpoint of version 99";
   } catch (const grt::FileError& error) {
     EXPECT_NE(std::string(error.what()).find("checkpoint_format_version 99"), std::string::npos) << error.what();
+  }
+  // The next version, and none before the first, are refused too.
+  for (const std::int32_t version : {grt::checkpoint_format_version + 1, 0, -1}) {
+    SCOPED_TRACE(version);
+    grt::write_checkpoint(path, sample_state(4, 9));
+    set_checkpoint_version(path, version);
+    try {
+      grt::read_checkpoint(path);
+      ADD_FAILURE() << "read a checkpoint of version " << version;
+    } catch (const grt::FileError& error) {
+      EXPECT_NE(std::string(error.what())
+                    .find("checkpoint_format_version " + std::to_string(version) + ", this program reads 1 to 2"),
+                std::string::npos)
+          << error.what();
+    }
   }
   { grt::OutputFile out(dir.file("run.h5"), SampleRun().setup()); }
   EXPECT_THROW(grt::read_checkpoint(dir.file("run.h5")), grt::FileError);

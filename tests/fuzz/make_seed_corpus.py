@@ -70,6 +70,10 @@ BAD_VALUES = [  # Scene.EveryBadValueIsRejectedWithItsKeyLineAndWhatIsAllowed
     ("cell.height_m", '[0.01, -2, { a = 1.5 }, "x", []]'), ("grains.diameter_m", "140\u00b5m"),
     ("contacts.scheme", '"""apgd\\\n  \u00b0"""'), ("contacts.scheme", '"""\\\u03b1"""'),
     ("contacts.scheme", '"""a \u00b5 \\n\u00b2"""'), ("contacts.scheme", "'''\u00b5'''"),
+    # contacts.friction and contacts.wall_friction (issue 31): ranges and types
+    ("contacts.friction", "-0.1"), ("contacts.friction", "nan"), ("contacts.friction", "inf"),
+    ("contacts.friction", '"0.5"'), ("contacts.wall_friction", "-0.001"), ("contacts.wall_friction", "-nan"),
+    ("contacts.wall_friction", "-inf"), ("contacts.wall_friction", '"rough"'),
 ]
 # tests/ensemble_check.py's scenes: one refused by validation, one whose settling fails.
 TINY_SCENE = "[cell]\nwidth_m = 0.003\nheight_m = 0.004\n\n[grains]\ncount = 150\n\n[time]\nend_s = 0.004\n\n" \
@@ -85,6 +89,11 @@ def scene_seeds(resolved_toml):
              "no-grain-amount.toml": valid_scene_with("grains.count"),
              "count-and-filling-height.toml": valid_scene_with("grains.filling_height_m", "0.005"),
              "fixed-step.toml": valid_scene_with("time.dt_mode", '"fixed"'),
+             # Scene.FrictionNeedsTheApgdSchemeTheSweepsAreFrictionless
+             "friction-with-apgd.toml": valid_scene_with("contacts.friction", "0.5"),
+             "friction-with-jacobi.toml": valid_scene_with("contacts.friction", '0.5\nscheme = "jacobi"'),
+             "wall-friction-with-gauss-seidel.toml": valid_scene_with("contacts.wall_friction",
+                                                                      '0.5\nscheme = "gauss_seidel"'),
              "ensemble-tiny.toml": TINY_SCENE,
              "ensemble-broken.toml": TINY_SCENE.replace("count = 150", "count = 150\npolydispersity = 2.0"),
              "ensemble-unstable.toml": TINY_SCENE.replace("end_s = 0.004", 'end_s = 0.004\ndt_mode = "fixed"\n'
@@ -166,6 +175,19 @@ def key(i, j):
     return (i << 32) | j
 
 
+def with_friction(edit=None, grains=0, contacts=0):
+    """A frictional checkpoint of version 2 (Checkpoint.*, tests/test_output.cpp): spin and tangential
+    impulses added (with `grains` and `contacts` more values than the file has), then `edit`."""
+    def add(f):
+        f.attrs.create("checkpoint_format_version", 2, dtype="<i4")
+        n, m = f["grains/diameter_m"].shape[0] + grains, f["contacts/keys"].shape[0] + contacts
+        f.create_dataset("grains/angular_velocity_radps", data=np.linspace(-40.0, 40.0, n).astype(f["grains/diameter_m"].dtype))
+        f.create_dataset("contacts/tangential_impulses", data=np.linspace(-1e-9, 1e-9, m))
+        if edit:
+            edit(f)
+    return add
+
+
 def snapshot_seeds(checkpoint, packing, output):
     shutil.copyfile(checkpoint, seed_path("snapshot", "real-checkpoint"))
     shutil.copyfile(packing, seed_path("snapshot", "real-packing"))
@@ -219,6 +241,14 @@ def snapshot_seeds(checkpoint, packing, output):
         "version-99": set_attribute("checkpoint_format_version", 99, dtype="<i4"),
         "another-format": set_attribute("format", "something else"),
         "float-precision": set_attribute("precision", "float"),
+        # friction (issue 31): checkpoint_format_version 2
+        "friction": with_friction(),
+        "angular-velocity-is-nan": with_friction(set_value("grains/angular_velocity_radps", 7, NAN)),
+        "tangential-impulse-is-infinite": with_friction(set_value("contacts/tangential_impulses", 2, -INF)),
+        "angular-velocities-one-short": with_friction(grains=-1),
+        "one-tangential-impulse-too-many": with_friction(contacts=1),
+        "version-1-with-friction": with_friction(set_attribute("checkpoint_format_version", 1, dtype="<i4")),
+        "version-3": with_friction(set_attribute("checkpoint_format_version", 3, dtype="<i4")),
     }
     for name, edit in edits.items():
         edited_copy(checkpoint, "snapshot", name, edit)
