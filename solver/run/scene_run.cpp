@@ -170,9 +170,7 @@ class Run {
 
   void write_frame() {
     io_.time("output", [&] {
-      HostFrame f = sampler_.sample(*sim_);
-      // Until the sampler fills the grains' spin (friction, issue 31) a frame has none: ω = 0.
-      if (f.angular_velocity_radps.empty()) f.angular_velocity_radps.assign(output_->grain_count(), Real(0));
+      const HostFrame f = sampler_.sample(*sim_);
       output_->append_frame({sim_->time_s(), sim_->step(), f.solid_fraction, f.pressure_Pa, f.grain_velocity_mps,
                              f.position_m, f.velocity_mps, f.angular_velocity_radps});
     });
