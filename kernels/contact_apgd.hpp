@@ -198,7 +198,8 @@ ApgdContactPass apgd_frictional_contact_pass(const Contacts<Mem>& contacts, cons
       "grt::project_contacts::apgd_frictional_contacts", std::size_t(contacts.count),
       KOKKOS_LAMBDA(const std::size_t c, ApgdContactPass& acc) {
         const double w = double(k.inv_mass_sum_per_kg(c)), w_t = tangential_weight_ratio * w;
-        const double mu = friction_coefficient(f, k.second(c));
+        const double inv_w = 1.0 / w, inv_w_t = inv_w / tangential_weight_ratio;
+        const FrictionCone& cone = friction_cone(f, k.second(c));
         const double r = target_rate(c) + normal_velocity_mps(k, it_.velocity, int(c));
         const double r_t = tangential_velocity_mps(k, f.diameter_m, it_.velocity, it_.spin, int(c));
         it_.rate(c) = r, it_.tangential_rate(c) = r_t;
@@ -206,15 +207,15 @@ ApgdContactPass apgd_frictional_contact_pass(const Contacts<Mem>& contacts, cons
         const double r_t_prev = beta != 0.0 ? it_.previous_tangential_rate(c) : r_t;
         const double l = it_.current(c), l_prev = it_.previous(c);
         const double l_t = it_.tangential(c), l_t_prev = it_.previous_tangential(c);
-        double p = l - r / w, p_t = l_t - r_t / w_t;  // the natural residual's projected step
-        project_onto_cone(mu, p, p_t);
+        double p = l - r * inv_w, p_t = l_t - r_t * inv_w_t;  // the natural residual's projected step
+        project_onto_cone(cone, p, p_t);
         acc.residual_mps = max_of(acc.residual_mps, max_of(abs_of(w * (l - p)), abs_of(w_t * (l_t - p_t))));
         acc.largest_change = max_of(acc.largest_change, max_of(abs_of(l - l_prev), abs_of(l_t - l_t_prev)));
         acc.largest_impulse = max_of(acc.largest_impulse, max_of(l, abs_of(l_t)));
         const double y = extrapolated(beta, l, l_prev), y_t = extrapolated(beta, l_t, l_t_prev);
         const double r_y = extrapolated(beta, r, r_prev), r_y_t = extrapolated(beta, r_t, r_t_prev);
-        double updated = y - r_y * inv_lipschitz / w, updated_t = y_t - r_y_t * inv_lipschitz / w_t;
-        project_onto_cone(mu, updated, updated_t);
+        double updated = y - r_y * inv_lipschitz * inv_w, updated_t = y_t - r_y_t * inv_lipschitz * inv_w_t;
+        project_onto_cone(cone, updated, updated_t);
         it_.next(c) = updated, it_.next_tangential(c) = updated_t;
         acc.step_norm += w * (updated - y) * (updated - y) + w_t * (updated_t - y_t) * (updated_t - y_t);
         acc.restart_test += r_y * (updated - l) + r_y_t * (updated_t - l_t);

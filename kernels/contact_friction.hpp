@@ -28,50 +28,58 @@ namespace grt {
 template <class MemorySpace>
 using ImpulseView = Kokkos::View<double*, MemorySpace>;
 
+/// The cone |λ_t| ≤ μ λ_n of a contact, with 1/(1 + 3μ²) for its projection (project_onto_cone).
+struct FrictionCone {
+  double mu = 0.0;
+  double inv_norm = 1.0;
+  FrictionCone() = default;
+  explicit FrictionCone(double coefficient)
+      : mu(coefficient), inv_norm(1.0 / (1.0 + 3.0 * coefficient * coefficient)) {}
+};
+
 /// The frictional part of a contact solve: the coefficients, the grains' radii and spins, and
 /// the tangential impulses (in: the warm start, out: the solution). Disabled (both coefficients
 /// 0), a solve does no friction work and its Views are not read.
 template <class MemorySpace>
 struct ContactFriction {
-  double grain_coefficient = 0.0;  ///< μ between grains
-  double wall_coefficient = 0.0;   ///< μ_w between a grain and a wall
+  FrictionCone grain_cone;  ///< μ between grains
+  FrictionCone wall_cone;   ///< μ_w between a grain and a wall
   typename Grains<MemorySpace>::Scalar diameter_m;
   typename Grains<MemorySpace>::Scalar free_angular_velocity_radps;  ///< ω* (no torque but the contacts')
   typename Grains<MemorySpace>::Scalar angular_velocity_radps;       ///< out: ω(λ)
   ImpulseView<MemorySpace> tangential_impulse_Ns;
 
-  bool enabled() const { return grain_coefficient > 0.0 || wall_coefficient > 0.0; }
+  bool enabled() const { return grain_cone.mu > 0.0 || wall_cone.mu > 0.0; }
 };
 
-/// The tangential weight w_t = 3 w_n of the header, and √(w_t/w_n).
+/// The tangential weight w_t = 3 w_n of the header.
 inline constexpr double tangential_weight_ratio = 3.0;
-inline constexpr double sqrt_tangential_weight_ratio = 1.7320508075688772;
 
 /// 1/I = 8/(m d²) of a disk.
 KOKKOS_INLINE_FUNCTION double inverse_inertia(double inv_mass_per_kg, double diameter_m) {
   return 8.0 * inv_mass_per_kg / (diameter_m * diameter_m);
 }
 
-/// The projection of (λ_n, λ_t) onto the cone |λ_t| ≤ μ λ_n in the metric diag(w_n, 3 w_n) of the
-/// solve: in the coordinates (λ_n, √3 λ_t) it is the Euclidean projection onto the cone of
-/// aperture √3 μ.
-KOKKOS_INLINE_FUNCTION void project_onto_cone(double mu, double& normal, double& tangential) {
-  const double aperture = sqrt_tangential_weight_ratio * mu;
-  const double scaled = sqrt_tangential_weight_ratio * abs_of(tangential);
-  if (scaled <= aperture * normal) return;  // inside
-  if (aperture * scaled <= -normal) {       // in the polar cone: released
+/// The projection of (λ_n, λ_t) onto the cone in the metric diag(w_n, 3 w_n) of the solve: in
+/// the coordinates (λ_n, √3 λ_t) the Euclidean projection onto the cone of aperture √3 μ, which
+/// is released (0, 0) in the polar cone, 3μ|λ_t| ≤ −λ_n, and else on the cone's edge at
+/// λ_n' = (λ_n + 3μ|λ_t|) / (1 + 3μ²), λ_t' = ±μ λ_n'. No division: the cone carries 1/(1 + 3μ²).
+KOKKOS_INLINE_FUNCTION void project_onto_cone(const FrictionCone& cone, double& normal, double& tangential) {
+  const double slip = abs_of(tangential);
+  if (slip <= cone.mu * normal) return;  // inside
+  const double pull = 3.0 * cone.mu * slip;
+  if (pull <= -normal) {  // in the polar cone: released
     normal = 0.0, tangential = 0.0;
     return;
   }
-  normal = (normal + aperture * scaled) / (1.0 + aperture * aperture);
-  const double t = aperture * normal / sqrt_tangential_weight_ratio;
-  tangential = tangential < 0.0 ? -t : t;
+  normal = (normal + pull) * cone.inv_norm;
+  tangential = tangential < 0.0 ? -cone.mu * normal : cone.mu * normal;
 }
 
-/// μ of contact c: the wall's coefficient at a wall contact.
+/// The cone of a contact whose second member is `second`: the wall's at a wall contact.
 template <class Mem>
-KOKKOS_INLINE_FUNCTION double friction_coefficient(const ContactFriction<Mem>& f, int second) {
-  return is_wall(second) ? f.wall_coefficient : f.grain_coefficient;
+KOKKOS_INLINE_FUNCTION const FrictionCone& friction_cone(const ContactFriction<Mem>& f, int second) {
+  return is_wall(second) ? f.wall_cone : f.grain_cone;
 }
 
 /// u_t of contact c from velocities and spins (see the top of this header).

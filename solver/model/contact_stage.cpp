@@ -86,8 +86,8 @@ ProjectionReport ContactStage<ExecSpace>::project(const Grains<Mem>& grains,
                                              {impulse_, workspace_.sweeps.start_colour}, projection);
   ContactFriction<Mem> friction;
   if (settings_.frictional())
-    friction = {settings_.friction,          settings_.wall_friction,       grains.diameter_m,
-                free_angular_velocity_radps, grains.angular_velocity_radps, tangential_impulse_};
+    friction = {FrictionCone(settings_.friction), FrictionCone(settings_.wall_friction), grains.diameter_m,
+                free_angular_velocity_radps,      grains.angular_velocity_radps,         tangential_impulse_};
   const ProjectionReport report =
       solve_contacts<ExecSpace>(current_, grains.inv_mass_per_kg, free_velocity_mps, impulse_, grains.velocity_mps,
                                 projection, workspace_, friction);
