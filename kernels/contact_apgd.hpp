@@ -252,17 +252,29 @@ double apgd_frictional_grain_pass(const Contacts<Mem>& contacts, const ContactFr
       workspace.grain_blocks);
 }
 
-template <class ExecSpace, class Mem>
-void apgd_target_rates(const Contacts<Mem>& contacts, const ProjectionSettings& settings,
+/// b_n of each contact: g⁺/Δt, and with friction by the Coulomb law the fixed point's
+/// μ |u_t(vⁿ, ωⁿ)| (kernels/contact_friction.hpp), from `velocity` and the friction's spins
+/// before the solve overwrites them.
+template <class ExecSpace, bool frictional, class Mem>
+void apgd_target_rates(const Contacts<Mem>& contacts, const ContactFriction<Mem>& friction,
+                       const typename Grains<Mem>::Vector& velocity, const ProjectionSettings& settings,
                        ApgdWorkspace<Mem>& workspace) {
   reserve_entries(workspace.target_rate_mps, contacts.count, "apgd_target_rate");
   const double inv_dt = 1.0 / settings.dt_s;
   const TargetGap target_gap(settings);
-  const auto gap = contacts.gap_m;
+  const auto k = contacts;
+  const auto f = friction;
   const auto rate = workspace.target_rate_mps;
   Kokkos::parallel_for(
       "grt::project_contacts::apgd_target_rates", Kokkos::RangePolicy<ExecSpace>(0, contacts.count),
-      KOKKOS_LAMBDA(const int c) { rate(c) = target_gap(gap(c)) * inv_dt; });
+      KOKKOS_LAMBDA(const int c) {
+        double r = target_gap(k.gap_m(c)) * inv_dt;
+        if constexpr (frictional)
+          if (f.coulomb)
+            r += friction_cone(f, k.second(c)).mu *
+                 abs_of(tangential_velocity_mps(k, f.diameter_m, velocity, f.angular_velocity_radps, c));
+        rate(c) = r;
+      });
 }
 
 /// The warm start λ scaled by the exact minimiser of f along it, α = −bᵀλ / λᵀAλ clipped to
@@ -381,6 +393,7 @@ ProjectionReport apgd_solve(const Contacts<typename ExecSpace::memory_space>& co
                             ApgdWorkspace<typename ExecSpace::memory_space>& workspace) {
   using Mem = typename ExecSpace::memory_space;
   const int contact_count = contacts.count, grain_count = int(free_velocity_mps.extent(0));
+  apgd_target_rates<ExecSpace, frictional>(contacts, friction, velocity_mps, settings, workspace);  // from vⁿ
   if constexpr (frictional)
     apply_frictional_impulses<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns, velocity_mps,
                                          friction);
@@ -391,7 +404,6 @@ ProjectionReport apgd_solve(const Contacts<typename ExecSpace::memory_space>& co
   report.converged = contact_count == 0;
   if (report.converged || settings.max_iterations < 1) return report;
 
-  apgd_target_rates<ExecSpace>(contacts, settings, workspace);
   scale_warm_start<ExecSpace, frictional>(contacts, friction, inv_mass_per_kg, free_velocity_mps, impulse_Ns,
                                           velocity_mps, workspace);
   report.products += 1.0;

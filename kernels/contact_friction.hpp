@@ -10,11 +10,16 @@
 // and a unit λ_t changes it by w_t = 1/m_i + 1/m_j + r_i²/I_i + r_j²/I_j = 3 w_n, since r²/I = 2/m.
 // The cone is |λ_t| ≤ μ λ_n, μ the grains' or, at a wall, the wall's coefficient.
 //
-// The law solved is the cone complementarity relaxation of Anitescu (Math. Program. 105, 2006)
-// that Chrono's APGD solves: min ½λᵀAλ + bᵀλ over the product of the cones, whose optimality
-// conditions ask of a sliding contact a normal velocity u_n = μ |u_t| instead of 0: sliding grains
-// move apart by about μ |u_t| Δt per step (the relaxation's dilation), while sticking and
-// separating contacts obey Coulomb's law exactly.
+// APGD solves the cone complementarity relaxation of Anitescu (Math. Program. 105, 2006), as
+// Chrono does: min ½λᵀAλ + bᵀλ over the product of the cones. Its optimality conditions ask of a
+// sliding contact a normal velocity u_n = μ |u_t| instead of 0: sliding grains move apart by
+// μ |u_t| Δt per step (the relaxation's dilation), while sticking and separating contacts obey
+// Coulomb's law exactly. Coulomb's law itself is the fixed point s = μ |u_t| of the relaxed
+// problems whose b_n is raised by s (Acary, Cadoux, Lemaréchal and Malick, ZAMM 91, 2011): their
+// sliding contacts keep u_n = 0. The default law ("coulomb", ContactFriction::coulomb) takes one
+// iteration of that fixed point per step, s_c = μ_c |u_t,c| of the velocities the step starts
+// from: no dilation while a contact slides steadily, μ |Δu_t| Δt where its slip changes within a
+// step, and no extra iteration. "relaxed" solves the relaxation as it is.
 
 #include <Kokkos_Core.hpp>
 
@@ -48,6 +53,9 @@ struct ContactFriction {
   typename Grains<MemorySpace>::Scalar free_angular_velocity_radps;  ///< ω* (no torque but the contacts')
   typename Grains<MemorySpace>::Scalar angular_velocity_radps;       ///< out: ω(λ)
   ImpulseView<MemorySpace> tangential_impulse_Ns;
+  /// The law (see the top of this header): Coulomb's, by one fixed-point iteration per step on
+  /// the relaxation, or the relaxation itself.
+  bool coulomb = true;
 
   bool enabled() const { return grain_cone.mu > 0.0 || wall_cone.mu > 0.0; }
 };
@@ -63,17 +71,17 @@ KOKKOS_INLINE_FUNCTION double inverse_inertia(double inv_mass_per_kg, double dia
 /// The projection of (λ_n, λ_t) onto the cone in the metric diag(w_n, 3 w_n) of the solve: in
 /// the coordinates (λ_n, √3 λ_t) the Euclidean projection onto the cone of aperture √3 μ, which
 /// is released (0, 0) in the polar cone, 3μ|λ_t| ≤ −λ_n, and else on the cone's edge at
-/// λ_n' = (λ_n + 3μ|λ_t|) / (1 + 3μ²), λ_t' = ±μ λ_n'. No division: the cone carries 1/(1 + 3μ²).
+/// λ_n' = (λ_n + 3μ|λ_t|) / (1 + 3μ²), λ_t' = ±μ λ_n'. No division (the cone carries
+/// 1/(1 + 3μ²)) and no branch: which case a contact is in changes from contact to contact, and
+/// mispredicted branches cost the paper flow's frictional solve a fifth of its time.
 KOKKOS_INLINE_FUNCTION void project_onto_cone(const FrictionCone& cone, double& normal, double& tangential) {
   const double slip = abs_of(tangential);
-  if (slip <= cone.mu * normal) return;  // inside
   const double pull = 3.0 * cone.mu * slip;
-  if (pull <= -normal) {  // in the polar cone: released
-    normal = 0.0, tangential = 0.0;
-    return;
-  }
-  normal = (normal + pull) * cone.inv_norm;
-  tangential = tangential < 0.0 ? -cone.mu * normal : cone.mu * normal;
+  const double edge = max_of(0.0, (normal + pull) * cone.inv_norm);  // 0 in the polar cone
+  const bool inside = normal >= 0.0 && slip <= cone.mu * normal;     // μ = 0: λ_t = 0 and λ_n ≥ 0
+  const double edge_tangential = tangential < 0.0 ? -cone.mu * edge : cone.mu * edge;
+  normal = inside ? normal : edge;
+  tangential = inside ? tangential : edge_tangential;
 }
 
 /// The cone of a contact whose second member is `second`: the wall's at a wall contact.

@@ -15,10 +15,12 @@
 #include <cmath>
 #include <cstdio>
 #include <numeric>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "backends.hpp"
+#include "kernels/contact_friction.hpp"
 #include "small_scenes.hpp"
 #include "solver/model/initial_packing.hpp"
 #include "solver/model/simulation.hpp"
@@ -84,6 +86,45 @@ DiskMotion roll_down(double theta, double wall_friction, double duration_s) {
     w.push_back(sim.angular_velocity_rows_radps()[0]);
   }
   return {least_squares_slope(t, v), least_squares_slope(t, w), -v.back() - 0.5 * diameter_m * w.back()};
+}
+
+TEST(FrictionCone, ProjectsOntoTheNearestPointOfTheConeInTheSolversMetric) {
+  // The nearest point in the metric (Δλ_n)² + 3 (Δλ_t)² of diag(w_n, 3 w_n), against a search
+  // over the cone's edges and its apex: the projection of a point outside lies on an edge or at
+  // the apex, and one inside is kept. μ = 0 is max(0, λ_n) with λ_t = 0.
+  const auto distance2 = [](double n, double t, double pn, double pt) {
+    return (n - pn) * (n - pn) + 3.0 * (t - pt) * (t - pt);
+  };
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> value(-2.0, 2.0);
+  for (const double mu : {0.0, 0.1, 0.5, 2.0}) {
+    const grt::FrictionCone cone(mu);
+    for (int k = 0; k < 2000; ++k) {
+      const double n = value(rng), t = k % 10 == 0 ? 0.0 : value(rng);
+      double pn = n, pt = t;
+      grt::project_onto_cone(cone, pn, pt);
+      ASSERT_GE(pn, 0.0);
+      ASSERT_LE(std::abs(pt), mu * pn * (1.0 + 1e-12));
+      const bool inside = n >= 0.0 && std::abs(t) <= mu * n;
+      if (inside) {
+        EXPECT_EQ(pn, n);
+        EXPECT_EQ(pt, t);
+        continue;
+      }
+      // the nearest point of each edge λ_t = ±μ λ_n, λ_n ≥ 0, and the apex
+      double best = distance2(n, t, 0.0, 0.0);
+      for (const double side : {-1.0, 1.0}) {
+        const double s = std::max(0.0, (n + 3.0 * side * mu * t) / (1.0 + 3.0 * mu * mu));
+        best = std::min(best, distance2(n, t, s, side * mu * s));
+      }
+      EXPECT_NEAR(distance2(n, t, pn, pt), best, 1e-12 * (1.0 + best))
+          << "mu " << mu << " at (" << n << ", " << t << ")";
+      if (mu == 0.0) {
+        EXPECT_EQ(pn, std::max(0.0, n));
+        EXPECT_EQ(pt, 0.0);
+      }
+    }
+  }
 }
 
 TEST(FrictionDisk, RollsWithoutSlippingAtTwoThirdsGSinTheta) {
@@ -165,22 +206,24 @@ TiltedMotion tilted_packing(double mu, double theta, double window_s) {
 }
 
 TEST(FrictionPacking, RestsBelowItsAngleOfReposeAndFlowsAboveIt) {
-  // Measured (40 ms after 20 ms, this packing): μ = 0.5 at 5°, 10°, 20° moves its centre of mass
-  // by at most 0.0012 d̄ and no grain by more than 0.25 d̄ (a surface grain rolling into a
-  // hollow), at 30° by 0.47 d̄ (grains up to 4 d̄); frictionless, 0.41 d̄ at 20° and 0.57 d̄ at 30°.
-  // The bounds: a tenth of what flow gives, and half of it.
+  // Measured (40 ms after 20 ms, this packing, the Coulomb law): at 15° μ = 0.3 and 0.5 move the
+  // centre of mass by 0.0013–0.0015 d̄ and no grain by more than 0.009 d̄, while μ = 0 and 0.1 flow
+  // (0.054 and 0.067 d̄, grains up to 1–1.7 d̄); μ = 0.5 creeps at 20° (0.019 d̄) and flows from 25°
+  // (0.084 d̄, grains 2 d̄), at 40° by 1.6 d̄. The bounds sit a factor of 2 to 10 from these.
   const double window_s = 0.04;
-  const TiltedMotion rest = tilted_packing(0.5, 20.0 * pi / 180.0, window_s);
+  const TiltedMotion rest = tilted_packing(0.5, 15.0 * pi / 180.0, window_s);
   const TiltedMotion flow = tilted_packing(0.5, 40.0 * pi / 180.0, window_s);
-  const TiltedMotion frictionless = tilted_packing(0.0, 20.0 * pi / 180.0, window_s);
+  const TiltedMotion frictionless = tilted_packing(0.0, 15.0 * pi / 180.0, window_s);
   record_value("rest_centre_of_mass_shift_d", rest.centre_of_mass_shift_d);
   record_value("rest_max_displacement_d", rest.max_displacement_d);
   record_value("flow_centre_of_mass_shift_d", flow.centre_of_mass_shift_d);
   record_value("frictionless_centre_of_mass_shift_d", frictionless.centre_of_mass_shift_d);
-  EXPECT_LT(std::abs(rest.centre_of_mass_shift_d), 0.02);
-  EXPECT_LT(rest.max_displacement_d, 0.5);
+  record_value("frictionless_max_displacement_d", frictionless.max_displacement_d);
+  EXPECT_LT(std::abs(rest.centre_of_mass_shift_d), 0.01);
+  EXPECT_LT(rest.max_displacement_d, 0.1);
   EXPECT_GT(flow.centre_of_mass_shift_d, 0.2);
-  EXPECT_GT(frictionless.centre_of_mass_shift_d, 0.2);
+  EXPECT_GT(frictionless.centre_of_mass_shift_d, 0.02);
+  EXPECT_GT(frictionless.max_displacement_d, 0.5);
 }
 
 }  // namespace

@@ -160,6 +160,7 @@ TEST(Scene, EveryBadValueIsRejectedWithItsKeyLineAndWhatIsAllowed) {
       // unknown enum strings
       {"contacts.scheme", "\"sor\"", "allowed: one of the strings \"gauss_seidel\", \"jacobi\""},
       {"pressure.method", "\"cg\"", "\"multigrid\", \"mgcg\", \"gauss_seidel\", \"jacobi\""},
+      {"contacts.friction_law", "\"exact\"", "allowed: one of the strings \"coulomb\", \"relaxed\""},
       {"gas.solid_fraction_conversion", "\"volume\"", "\"monolayer\", \"area\""},
       {"time.dt_mode", "\"variable\"", "\"fixed\", \"adaptive\""},
       {"time.step_limit", "\"slowest_grain\"", "\"closing_speed\", \"fastest_grain\""},
@@ -443,6 +444,7 @@ grt::Scene random_scene(std::mt19937_64& rng) {
   const bool frictional = s.contacts.scheme == grt::ContactScheme::apgd;
   s.contacts.friction = frictional && coin() ? uniform(0.0, 1.0) : 0.0;
   s.contacts.wall_friction = frictional && coin() ? uniform(0.0, 1.0) : 0.0;
+  s.contacts.friction_law = coin() ? grt::FrictionLaw::coulomb : grt::FrictionLaw::relaxed;
   const grt::PressureMethod methods[] = {grt::PressureMethod::multigrid, grt::PressureMethod::mgcg,
                                          grt::PressureMethod::gauss_seidel, grt::PressureMethod::jacobi};
   s.pressure.method = methods[integer(0, 3)];
@@ -502,6 +504,7 @@ void expect_identical(const grt::Scene& a, const grt::Scene& b) {
   EXPECT_EQ(a.contacts.impact_max_iterations, b.contacts.impact_max_iterations);
   EXPECT_EQ(a.contacts.friction, b.contacts.friction);
   EXPECT_EQ(a.contacts.wall_friction, b.contacts.wall_friction);
+  EXPECT_EQ(a.contacts.friction_law, b.contacts.friction_law);
   EXPECT_EQ(a.pressure.method, b.pressure.method);
   EXPECT_EQ(a.pressure.tolerance, b.pressure.tolerance);
   EXPECT_EQ(a.pressure.max_iterations, b.pressure.max_iterations);
@@ -542,7 +545,7 @@ TEST(Scene, ToTomlWritesEveryKey) {
     EXPECT_NE(text.find(line, at), std::string::npos) << key << " missing in\n" << text;
   }
   // A new key must be added to random_scene and expect_identical above, and to docs/scenes.md.
-  EXPECT_EQ(grt::scene_keys().size(), 52u);
+  EXPECT_EQ(grt::scene_keys().size(), 53u);
 }
 
 TEST(Scene, EqualityNoticesChanges) {

@@ -137,9 +137,14 @@ void expect_bit_identical_restart(const grt::Scene& scene) {
   EXPECT_EQ(a.time_s, b.time_s);
   EXPECT_EQ(a.position_m, b.position_m);
   EXPECT_EQ(a.velocity_mps, b.velocity_mps);
+  EXPECT_EQ(a.angular_velocity_radps, b.angular_velocity_radps);
+  EXPECT_EQ(a.contacts.tangential_impulse_Ns, b.contacts.tangential_impulse_Ns);
   EXPECT_EQ(a.overpressure_Pa, b.overpressure_Pa);
   EXPECT_EQ(a.slot_order, b.slot_order);
 }
+
+/// Grain and wall friction: the spins and tangential impulses are state too.
+const std::vector<std::string> with_friction = {"contacts.friction=0.3", "contacts.wall_friction=0.2"};
 
 }  // namespace
 
@@ -151,6 +156,33 @@ TEST(Simulation, RestartBetweenTwoSortsOfTheGrainsIsBitIdentical) {
   // Sorted at steps 0, 7, …, 56 and 63: the checkpoint at step 60 holds an order the state
   // then cannot tell, and the warm-start contacts by grain number.
   expect_bit_identical_restart(small_scene({"grains.sort_interval_steps=7"}));
+}
+
+TEST(Simulation, RestartWithFrictionBetweenTwoSortsIsBitIdentical) {
+  std::vector<std::string> keys = with_friction;
+  keys.push_back("grains.sort_interval_steps=7");
+  const grt::Scene scene = small_scene(keys);
+  expect_bit_identical_restart(scene);
+  grt::Simulation<Space> sim(scene, grt::SimulationPhysics::of(scene), settled_grains());
+  for (int s = 0; s < 60; ++s) sim.advance();
+  const grt::SimulationSnapshot spun = sim.snapshot();
+  ASSERT_EQ(spun.angular_velocity_radps.size(), spun.diameter_m.size());
+  EXPECT_GT(*std::max_element(spun.angular_velocity_radps.begin(), spun.angular_velocity_radps.end()), 0.0)
+      << "a falling frictional packing sets grains spinning";
+}
+
+TEST(Simulation, ASnapshotWithoutSpinsContinuesWithEveryGrainAtRestInRotation) {
+  // A checkpoint of version 1 (or of a frictionless run) has no angular velocities: ω = 0.
+  const grt::Scene frictionless = small_scene(), frictional = small_scene(with_friction);
+  grt::Simulation<Space> dry(frictionless, grt::SimulationPhysics::of(frictionless), settled_grains());
+  for (int s = 0; s < 20; ++s) dry.advance();
+  const grt::SimulationSnapshot without_spins = dry.snapshot();
+  ASSERT_TRUE(without_spins.angular_velocity_radps.empty());
+  grt::Simulation<Space> continued(frictional, grt::SimulationPhysics::of(frictional), without_spins);
+  const std::vector<grt::Real> spins = continued.angular_velocity_rows_radps();
+  EXPECT_TRUE(std::all_of(spins.begin(), spins.end(), [](grt::Real w) { return w == 0; }));
+  continued.advance();  // and goes on
+  EXPECT_EQ(continued.snapshot().angular_velocity_radps.size(), without_spins.diameter_m.size());
 }
 
 namespace {
@@ -238,6 +270,11 @@ TEST(Simulation, SnapshotOfAnotherGridIsAClearError) {
 
 TEST(SimulationDeterminism, SerialAndDefaultSpaceAgreeBitwise) {
   const grt::Scene scene = small_scene();
+  EXPECT_EQ(run_positions<grt::test::SerialSpace>(scene, 30), run_positions<grt::test::DefaultSpace>(scene, 30));
+}
+
+TEST(SimulationDeterminism, SerialAndDefaultSpaceAgreeBitwiseWithFriction) {
+  const grt::Scene scene = small_scene(with_friction);
   EXPECT_EQ(run_positions<grt::test::SerialSpace>(scene, 30), run_positions<grt::test::DefaultSpace>(scene, 30));
 }
 

@@ -87,7 +87,8 @@ ProjectionReport ContactStage<ExecSpace>::project(const Grains<Mem>& grains,
   ContactFriction<Mem> friction;
   if (settings_.frictional())
     friction = {FrictionCone(settings_.friction), FrictionCone(settings_.wall_friction), grains.diameter_m,
-                free_angular_velocity_radps,      grains.angular_velocity_radps,         tangential_impulse_};
+                free_angular_velocity_radps,      grains.angular_velocity_radps,         tangential_impulse_,
+                settings_.coulomb_friction};
   const ProjectionReport report =
       solve_contacts<ExecSpace>(current_, grains.inv_mass_per_kg, free_velocity_mps, impulse_, grains.velocity_mps,
                                 projection, workspace_, friction);

@@ -23,6 +23,7 @@ struct ContactStageSettings {
   double alert_distance_m = 0.0;
   ProjectionSettings projection;               ///< dt_s is set per step
   double friction = 0.0, wall_friction = 0.0;  ///< μ between grains, μ_w at the walls
+  bool coulomb_friction = true;                ///< the law (ContactFriction::coulomb)
   bool frictional() const { return friction > 0.0 || wall_friction > 0.0; }
 };
 

@@ -62,6 +62,7 @@ ContactStageSettings contact_settings(const Scene& scene, const std::vector<T>& 
   s.projection.gauss_seidel_relaxation = scene.contacts.relaxation;
   s.friction = scene.contacts.friction;
   s.wall_friction = scene.contacts.wall_friction;
+  s.coulomb_friction = scene.contacts.friction_law == FrictionLaw::coulomb;
   return s;
 }
 

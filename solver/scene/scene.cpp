@@ -201,6 +201,9 @@ std::string_view to_string(StepLimit value) {
 std::string_view to_string(ContactScheme value) {
   return name_of(value);
 }
+std::string_view to_string(FrictionLaw value) {
+  return name_of(value);
+}
 std::string_view to_string(PressureMethod value) {
   return name_of(value);
 }

@@ -33,12 +33,15 @@ enum class TimeStepMode { fixed, adaptive };
 /// What the adaptive step bounds the displacement of (time.step_limit).
 enum class StepLimit { closing_speed, fastest_grain };
 enum class ContactScheme { gauss_seidel, jacobi, apgd };
+/// The friction law APGD solves (kernels/contact_friction.hpp).
+enum class FrictionLaw { coulomb, relaxed };
 enum class PressureMethod { multigrid, mgcg, gauss_seidel, jacobi };
 
 std::string_view to_string(SolidFractionConversion value);
 std::string_view to_string(TimeStepMode value);
 std::string_view to_string(StepLimit value);
 std::string_view to_string(ContactScheme value);
+std::string_view to_string(FrictionLaw value);
 std::string_view to_string(PressureMethod value);
 
 /// Area fraction of disks settled into a packing, used to turn a filling height into a grain
@@ -108,6 +111,7 @@ struct Scene {
     double max_overlap_d = 0.2;                 ///< an overlap above this stops the run as failed
     double friction = 0.0;                      ///< grain–grain Coulomb coefficient μ (0: frictionless)
     double wall_friction = 0.0;                 ///< grain–wall Coulomb coefficient μ_w
+    FrictionLaw friction_law = FrictionLaw::coulomb;
   };
   struct Pressure {
     PressureMethod method = PressureMethod::mgcg;

@@ -71,6 +71,11 @@ struct EnumNames<ContactScheme> {
       {ContactScheme::gauss_seidel, "gauss_seidel"}, {ContactScheme::jacobi, "jacobi"}, {ContactScheme::apgd, "apgd"}};
 };
 template <>
+struct EnumNames<FrictionLaw> {
+  static constexpr std::pair<FrictionLaw, std::string_view> values[] = {{FrictionLaw::coulomb, "coulomb"},
+                                                                        {FrictionLaw::relaxed, "relaxed"}};
+};
+template <>
 struct EnumNames<PressureMethod> {
   static constexpr std::pair<PressureMethod, std::string_view> values[] = {
       {PressureMethod::multigrid, "multigrid"},
@@ -144,6 +149,7 @@ void for_each_field(Visitor&& visit) {
   GRT_SCENE_FIELD(contacts.max_overlap_d, positive);
   GRT_SCENE_FIELD(contacts.friction, non_negative);
   GRT_SCENE_FIELD(contacts.wall_friction, non_negative);
+  GRT_SCENE_FIELD(contacts.friction_law);
 
   GRT_SCENE_FIELD(pressure.method);
   GRT_SCENE_FIELD(pressure.tolerance, open_unit);

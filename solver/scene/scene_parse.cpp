@@ -209,6 +209,8 @@ struct Reader<StepLimit> : EnumReader<StepLimit> {};
 template <>
 struct Reader<ContactScheme> : EnumReader<ContactScheme> {};
 template <>
+struct Reader<FrictionLaw> : EnumReader<FrictionLaw> {};
+template <>
 struct Reader<PressureMethod> : EnumReader<PressureMethod> {};
 
 template <class T>
