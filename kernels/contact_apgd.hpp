@@ -89,9 +89,10 @@ struct ApgdWorkspace {
   Kokkos::View<double*, MemorySpace> residual_rate_mps, previous_residual_rate_mps;  ///< r(γ_k), r(γ_{k−1})
   Kokkos::View<detail::ApgdContactPass*, MemorySpace> contact_blocks;
   Kokkos::View<double*, MemorySpace> grain_blocks;
-  // With friction: the tangential impulses, spins and tangential rates of the same iterates.
+  // With friction: the tangential impulses, rolling speeds s = r ω (kernels/contact_friction.hpp)
+  // and tangential rates of the same iterates, and s* of the free spins.
   ImpulseView<MemorySpace> previous_tangential, next_tangential;
-  typename Grains<MemorySpace>::Scalar previous_spin, next_spin;
+  typename Grains<MemorySpace>::Scalar free_rolling, previous_rolling, rolling, next_rolling;
   Kokkos::View<double*, MemorySpace> tangential_rate_mps, previous_tangential_rate_mps;
 };
 
@@ -105,7 +106,7 @@ struct ApgdIterates {
   typename Grains<Mem>::Vector previous_velocity, velocity, next_velocity;
   Kokkos::View<double*, Mem> previous_rate, rate;
   double beta = 0.0;
-  // With friction (empty without): λ_t, ω and u_t of the same iterates.
+  // With friction (empty without): λ_t, s = r ω and u_t of the same iterates.
   ImpulseView<Mem> previous_tangential, tangential, next_tangential;
   typename Grains<Mem>::Scalar previous_spin, spin, next_spin;
   Kokkos::View<double*, Mem> previous_tangential_rate, tangential_rate;
@@ -192,7 +193,12 @@ ApgdContactPass apgd_frictional_contact_pass(const Contacts<Mem>& contacts, cons
   const auto k = contacts;
   const auto f = friction;
   const auto target_rate = workspace.target_rate_mps;
-  const auto it_ = it;
+  const auto vel = it.velocity;
+  const auto spin = it.spin;
+  const auto rate_out = it.rate, rate_t_out = it.tangential_rate;
+  const auto rate_prev = it.previous_rate, rate_t_prev = it.previous_tangential_rate;
+  const auto lam = it.current, lam_prev = it.previous, lam_next = it.next;
+  const auto lam_t = it.tangential, lam_t_prev = it.previous_tangential, lam_t_next = it.next_tangential;
   const double beta = it.beta, inv_lipschitz = 1.0 / lipschitz;
   return deterministic_fold<ExecSpace>(
       "grt::project_contacts::apgd_frictional_contacts", std::size_t(contacts.count),
@@ -200,13 +206,13 @@ ApgdContactPass apgd_frictional_contact_pass(const Contacts<Mem>& contacts, cons
         const double w = double(k.inv_mass_sum_per_kg(c)), w_t = tangential_weight_ratio * w;
         const double inv_w = 1.0 / w, inv_w_t = inv_w / tangential_weight_ratio;
         const FrictionCone& cone = friction_cone(f, k.second(c));
-        const double r = target_rate(c) + normal_velocity_mps(k, it_.velocity, int(c));
-        const double r_t = tangential_velocity_mps(k, f.diameter_m, it_.velocity, it_.spin, int(c));
-        it_.rate(c) = r, it_.tangential_rate(c) = r_t;
-        const double r_prev = beta != 0.0 ? it_.previous_rate(c) : r;
-        const double r_t_prev = beta != 0.0 ? it_.previous_tangential_rate(c) : r_t;
-        const double l = it_.current(c), l_prev = it_.previous(c);
-        const double l_t = it_.tangential(c), l_t_prev = it_.previous_tangential(c);
+        const double r = target_rate(c) + normal_velocity_mps(k, vel, int(c));
+        const double r_t = tangential_velocity_mps(k, vel, spin, int(c));
+        rate_out(c) = r, rate_t_out(c) = r_t;
+        const double r_prev = beta != 0.0 ? rate_prev(c) : r;
+        const double r_t_prev = beta != 0.0 ? rate_t_prev(c) : r_t;
+        const double l = lam(c), l_prev = lam_prev(c);
+        const double l_t = lam_t(c), l_t_prev = lam_t_prev(c);
         double p = l - r * inv_w, p_t = l_t - r_t * inv_w_t;  // the natural residual's projected step
         project_onto_cone(cone, p, p_t);
         acc.residual_mps = max_of(acc.residual_mps, max_of(abs_of(w * (l - p)), abs_of(w_t * (l_t - p_t))));
@@ -216,49 +222,48 @@ ApgdContactPass apgd_frictional_contact_pass(const Contacts<Mem>& contacts, cons
         const double r_y = extrapolated(beta, r, r_prev), r_y_t = extrapolated(beta, r_t, r_t_prev);
         double updated = y - r_y * inv_lipschitz * inv_w, updated_t = y_t - r_y_t * inv_lipschitz * inv_w_t;
         project_onto_cone(cone, updated, updated_t);
-        it_.next(c) = updated, it_.next_tangential(c) = updated_t;
+        lam_next(c) = updated, lam_t_next(c) = updated_t;
         acc.step_norm += w * (updated - y) * (updated - y) + w_t * (updated_t - y_t) * (updated_t - y_t);
         acc.restart_test += r_y * (updated - l) + r_y_t * (updated_t - l_t);
       },
       workspace.contact_blocks);
 }
 
-/// apgd_grain_pass with friction: v(γ_{k+1}) and ω(γ_{k+1}); the curvature with Σ I (Δω)².
+/// apgd_grain_pass with friction: v(γ_{k+1}) and s(γ_{k+1}); the curvature with Σ I (Δω)² = Σ m (Δs)²/2.
 template <class ExecSpace, class Mem>
-double apgd_frictional_grain_pass(const Contacts<Mem>& contacts, const ContactFriction<Mem>& friction,
-                                  const typename Grains<Mem>::Scalar& inv_mass,
+double apgd_frictional_grain_pass(const Contacts<Mem>& contacts, const typename Grains<Mem>::Scalar& inv_mass,
                                   const typename Grains<Mem>::Vector& free_velocity, const ApgdIterates<Mem>& it,
                                   ApgdWorkspace<Mem>& workspace) {
   const auto k = contacts;
-  const auto f = friction;
   const auto it_ = it;
+  const auto free_rolling = workspace.free_rolling;
   const double beta = it.beta;
   return deterministic_fold<ExecSpace>(
       "grt::project_contacts::apgd_frictional_grains", free_velocity.extent(0),
       KOKKOS_LAMBDA(const std::size_t g, double& acc) {
-        double px, py, torque;
-        gather_frictional_impulses(k, it_.next, it_.next_tangential, f.diameter_m, int(g), px, py, torque);
-        const double inv_m = double(inv_mass(g)), inv_inertia = inverse_inertia(inv_m, double(f.diameter_m(g)));
+        double px, py, tangential_sum;
+        gather_frictional_impulses(k, it_.next, it_.next_tangential, int(g), px, py, tangential_sum);
+        const double inv_m = double(inv_mass(g));
         it_.next_velocity(g, 0) = Real(double(free_velocity(g, 0)) + inv_m * px);
         it_.next_velocity(g, 1) = Real(double(free_velocity(g, 1)) + inv_m * py);
-        it_.next_spin(g) = Real(double(f.free_angular_velocity_radps(g)) + inv_inertia * torque);
+        it_.next_spin(g) = Real(double(free_rolling(g)) + rolling_speed_change_mps(inv_m, tangential_sum));
         const double dx =
             double(it_.next_velocity(g, 0)) - extrapolated(beta, it_.velocity(g, 0), it_.previous_velocity(g, 0));
         const double dy =
             double(it_.next_velocity(g, 1)) - extrapolated(beta, it_.velocity(g, 1), it_.previous_velocity(g, 1));
-        const double dw = double(it_.next_spin(g)) - extrapolated(beta, it_.spin(g), it_.previous_spin(g));
-        acc += (dx * dx + dy * dy) / inv_m + dw * dw / inv_inertia;
+        const double ds = double(it_.next_spin(g)) - extrapolated(beta, it_.spin(g), it_.previous_spin(g));
+        acc += (dx * dx + dy * dy + 0.5 * ds * ds) / inv_m;
       },
       workspace.grain_blocks);
 }
 
 /// b_n of each contact: g⁺/Δt, and with friction by the Coulomb law the fixed point's
-/// μ |u_t(vⁿ, ωⁿ)| (kernels/contact_friction.hpp), from `velocity` and the friction's spins
-/// before the solve overwrites them.
+/// μ |u_t(vⁿ, ωⁿ)| (kernels/contact_friction.hpp), from `velocity` and the rolling speeds
+/// `rolling` before the solve overwrites them.
 template <class ExecSpace, bool frictional, class Mem>
 void apgd_target_rates(const Contacts<Mem>& contacts, const ContactFriction<Mem>& friction,
-                       const typename Grains<Mem>::Vector& velocity, const ProjectionSettings& settings,
-                       ApgdWorkspace<Mem>& workspace) {
+                       const typename Grains<Mem>::Vector& velocity, const typename Grains<Mem>::Scalar& rolling,
+                       const ProjectionSettings& settings, ApgdWorkspace<Mem>& workspace) {
   reserve_entries(workspace.target_rate_mps, contacts.count, "apgd_target_rate");
   const double inv_dt = 1.0 / settings.dt_s;
   const TargetGap target_gap(settings);
@@ -271,8 +276,7 @@ void apgd_target_rates(const Contacts<Mem>& contacts, const ContactFriction<Mem>
         double r = target_gap(k.gap_m(c)) * inv_dt;
         if constexpr (frictional)
           if (f.coulomb)
-            r += friction_cone(f, k.second(c)).mu *
-                 abs_of(tangential_velocity_mps(k, f.diameter_m, velocity, f.angular_velocity_radps, c));
+            r += friction_cone(f, k.second(c)).mu * abs_of(tangential_velocity_mps(k, velocity, rolling, c));
         rate(c) = r;
       });
 }
@@ -289,13 +293,13 @@ double scale_warm_start(const Contacts<Mem>& contacts, const ContactFriction<Mem
   const auto k = contacts;
   const auto f = friction;
   const auto rate = workspace.target_rate_mps;
+  const auto free_rolling = workspace.free_rolling, rolling = workspace.rolling;
   const double push = deterministic_fold<ExecSpace>(
       "grt::project_contacts::apgd_warm_start_push", std::size_t(contacts.count),
       KOKKOS_LAMBDA(const std::size_t c, double& acc) {
         acc += impulse(c) * (rate(c) + normal_velocity_mps(k, free_velocity, int(c)));
         if constexpr (frictional)
-          acc += f.tangential_impulse_Ns(c) *
-                 tangential_velocity_mps(k, f.diameter_m, free_velocity, f.free_angular_velocity_radps, int(c));
+          acc += f.tangential_impulse_Ns(c) * tangential_velocity_mps(k, free_velocity, free_rolling, int(c));
       },
       workspace.grain_blocks);
   const double curvature = deterministic_fold<ExecSpace>(
@@ -305,8 +309,8 @@ double scale_warm_start(const Contacts<Mem>& contacts, const ContactFriction<Mem
         const double dy = double(velocity(g, 1)) - double(free_velocity(g, 1));
         acc += (dx * dx + dy * dy) / double(inv_mass(g));
         if constexpr (frictional) {
-          const double dw = double(f.angular_velocity_radps(g)) - double(f.free_angular_velocity_radps(g));
-          acc += dw * dw / inverse_inertia(double(inv_mass(g)), double(f.diameter_m(g)));
+          const double ds = double(rolling(g)) - double(free_rolling(g));
+          acc += 0.5 * ds * ds / double(inv_mass(g));
         }
       },
       workspace.grain_blocks);
@@ -325,9 +329,7 @@ double scale_warm_start(const Contacts<Mem>& contacts, const ContactFriction<Mem
           velocity(g, d) =
               Real(double(free_velocity(g, d)) + alpha * (double(velocity(g, d)) - double(free_velocity(g, d))));
         if constexpr (frictional)
-          f.angular_velocity_radps(g) =
-              Real(double(f.free_angular_velocity_radps(g)) +
-                   alpha * (double(f.angular_velocity_radps(g)) - double(f.free_angular_velocity_radps(g))));
+          rolling(g) = Real(double(free_rolling(g)) + alpha * (double(rolling(g)) - double(free_rolling(g))));
       });
   return alpha;
 }
@@ -368,15 +370,15 @@ ApgdIterates<Mem> first_iterates(const ImpulseView<Mem>& impulse, const typename
   if constexpr (frictional) {
     reserve_entries(w.previous_tangential, contact_count, "apgd_previous_tangential_impulse");
     reserve_entries(w.next_tangential, contact_count, "apgd_next_tangential_impulse");
-    reserve_entries(w.previous_spin, grain_count, "apgd_previous_spin");
-    reserve_entries(w.next_spin, grain_count, "apgd_next_spin");
+    reserve_entries(w.previous_rolling, grain_count, "apgd_previous_rolling");
+    reserve_entries(w.next_rolling, grain_count, "apgd_next_rolling");
     reserve_entries(w.tangential_rate_mps, contact_count, "apgd_tangential_rate");
     reserve_entries(w.previous_tangential_rate_mps, contact_count, "apgd_previous_tangential_rate");
     copy_rows(w.previous_tangential, friction.tangential_impulse_Ns, contact_count);
-    copy_rows(w.previous_spin, friction.angular_velocity_radps, grain_count);
+    copy_rows(w.previous_rolling, w.rolling, grain_count);
     it.previous_tangential = w.previous_tangential, it.tangential = friction.tangential_impulse_Ns;
     it.next_tangential = w.next_tangential;
-    it.previous_spin = w.previous_spin, it.spin = friction.angular_velocity_radps, it.next_spin = w.next_spin;
+    it.previous_spin = w.previous_rolling, it.spin = w.rolling, it.next_spin = w.next_rolling;
     it.previous_tangential_rate = w.previous_tangential_rate_mps, it.tangential_rate = w.tangential_rate_mps;
   }
   return it;
@@ -393,16 +395,27 @@ ProjectionReport apgd_solve(const Contacts<typename ExecSpace::memory_space>& co
                             ApgdWorkspace<typename ExecSpace::memory_space>& workspace) {
   using Mem = typename ExecSpace::memory_space;
   const int contact_count = contacts.count, grain_count = int(free_velocity_mps.extent(0));
-  apgd_target_rates<ExecSpace, frictional>(contacts, friction, velocity_mps, settings, workspace);  // from vⁿ
+  if constexpr (frictional) {
+    reserve_entries(workspace.free_rolling, grain_count, "apgd_free_rolling");
+    reserve_entries(workspace.rolling, grain_count, "apgd_rolling");
+    convert_spins<ExecSpace>(friction.diameter_m, friction.angular_velocity_radps, workspace.rolling, true);  // sⁿ
+    convert_spins<ExecSpace>(friction.diameter_m, friction.free_angular_velocity_radps, workspace.free_rolling, true);
+  }
+  apgd_target_rates<ExecSpace, frictional>(contacts, friction, velocity_mps, workspace.rolling, settings,
+                                           workspace);  // from vⁿ, sⁿ
   if constexpr (frictional)
     apply_frictional_impulses<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns, velocity_mps,
-                                         friction);
+                                         friction.tangential_impulse_Ns, workspace.free_rolling, workspace.rolling);
   else
     apply_impulses<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns, velocity_mps);
   ProjectionReport report;
   report.products = 0.5;
   report.converged = contact_count == 0;
-  if (report.converged || settings.max_iterations < 1) return report;
+  if (report.converged || settings.max_iterations < 1) {
+    if constexpr (frictional)
+      convert_spins<ExecSpace>(friction.diameter_m, workspace.rolling, friction.angular_velocity_radps, false);
+    return report;
+  }
 
   scale_warm_start<ExecSpace, frictional>(contacts, friction, inv_mass_per_kg, free_velocity_mps, impulse_Ns,
                                           velocity_mps, workspace);
@@ -424,8 +437,7 @@ ProjectionReport apgd_solve(const Contacts<typename ExecSpace::memory_space>& co
     if (!iterations_left(report, settings)) break;
     double curvature;
     if constexpr (frictional)
-      curvature =
-          apgd_frictional_grain_pass<ExecSpace>(contacts, friction, inv_mass_per_kg, free_velocity_mps, it, workspace);
+      curvature = apgd_frictional_grain_pass<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, it, workspace);
     else
       curvature = apgd_grain_pass<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, it, workspace);
     report.products += 0.5;
@@ -444,7 +456,7 @@ ProjectionReport apgd_solve(const Contacts<typename ExecSpace::memory_space>& co
   copy_rows(velocity_mps, it.velocity, grain_count);
   if constexpr (frictional) {
     copy_rows(friction.tangential_impulse_Ns, it.tangential, contact_count);
-    copy_rows(friction.angular_velocity_radps, it.spin, grain_count);
+    convert_spins<ExecSpace>(friction.diameter_m, it.spin, friction.angular_velocity_radps, false);
   }
   report.max_gap_violation_m = max_gap_violation_m<ExecSpace>(contacts, velocity_mps, settings);
   report.products += 0.5;

@@ -8,7 +8,9 @@
 // tangential relative velocity at the contact, i's point against j's, is
 //     u_t = t·(v_i − v_j) − r_i ω_i − r_j ω_j          (v_j = ω_j = 0 for a wall),
 // and a unit λ_t changes it by w_t = 1/m_i + 1/m_j + r_i²/I_i + r_j²/I_j = 3 w_n, since r²/I = 2/m.
-// The cone is |λ_t| ≤ μ λ_n, μ the grains' or, at a wall, the wall's coefficient.
+// The cone is |λ_t| ≤ μ λ_n, μ the grains' or, at a wall, the wall's coefficient. The solve holds
+// a grain's spin as its rolling speed s = r ω (m/s): then u_t = t·(v_i − v_j) − s_i − s_j, a λ_t
+// changes s by −2 λ_t / m and I ω² = m s² / 2, and no pass of an iteration reads a diameter.
 //
 // APGD solves the cone complementarity relaxation of Anitescu (Math. Program. 105, 2006), as
 // Chrono does: min ½λᵀAλ + bᵀλ over the product of the cones. Its optimality conditions ask of a
@@ -51,7 +53,7 @@ struct ContactFriction {
   FrictionCone wall_cone;   ///< μ_w between a grain and a wall
   typename Grains<MemorySpace>::Scalar diameter_m;
   typename Grains<MemorySpace>::Scalar free_angular_velocity_radps;  ///< ω* (no torque but the contacts')
-  typename Grains<MemorySpace>::Scalar angular_velocity_radps;       ///< out: ω(λ)
+  typename Grains<MemorySpace>::Scalar angular_velocity_radps;       ///< in: ωⁿ, out: ω(λ)
   ImpulseView<MemorySpace> tangential_impulse_Ns;
   /// The law (see the top of this header): Coulomb's, by one fixed-point iteration per step on
   /// the relaxation, or the relaxation itself.
@@ -62,11 +64,6 @@ struct ContactFriction {
 
 /// The tangential weight w_t = 3 w_n of the header.
 inline constexpr double tangential_weight_ratio = 3.0;
-
-/// 1/I = 8/(m d²) of a disk.
-KOKKOS_INLINE_FUNCTION double inverse_inertia(double inv_mass_per_kg, double diameter_m) {
-  return 8.0 * inv_mass_per_kg / (diameter_m * diameter_m);
-}
 
 /// The projection of (λ_n, λ_t) onto the cone in the metric diag(w_n, 3 w_n) of the solve: in
 /// the coordinates (λ_n, √3 λ_t) the Euclidean projection onto the cone of aperture √3 μ, which
@@ -90,30 +87,23 @@ KOKKOS_INLINE_FUNCTION const FrictionCone& friction_cone(const ContactFriction<M
   return is_wall(second) ? f.wall_cone : f.grain_cone;
 }
 
-/// u_t of contact c from velocities and spins (see the top of this header).
-template <class Mem, class Velocity, class Spin>
-KOKKOS_INLINE_FUNCTION double tangential_velocity_mps(const Contacts<Mem>& contacts,
-                                                      const typename Grains<Mem>::Scalar& diameter_m,
-                                                      const Velocity& velocity, const Spin& spin, int c) {
+/// u_t of contact c from velocities and rolling speeds s = r ω (see the top of this header).
+template <class Mem, class Velocity, class Rolling>
+KOKKOS_INLINE_FUNCTION double tangential_velocity_mps(const Contacts<Mem>& contacts, const Velocity& velocity,
+                                                      const Rolling& rolling, int c) {
   const int i = contacts.first(c), j = contacts.second(c);
-  double vx = velocity(i, 0), vy = velocity(i, 1);
-  double rolling = 0.5 * double(diameter_m(i)) * double(spin(i));
-  if (!is_wall(j)) {
-    vx -= velocity(j, 0), vy -= velocity(j, 1);
-    rolling += 0.5 * double(diameter_m(j)) * double(spin(j));
-  }
-  return -double(contacts.normal(c, 1)) * vx + double(contacts.normal(c, 0)) * vy - rolling;
+  double vx = velocity(i, 0), vy = velocity(i, 1), s = rolling(i);
+  if (!is_wall(j)) vx -= velocity(j, 0), vy -= velocity(j, 1), s += rolling(j);
+  return -double(contacts.normal(c, 1)) * vx + double(contacts.normal(c, 0)) * vy - s;
 }
 
-/// The momentum Σ_{c ∋ g} ±(λ_n n + λ_t t) and the torque −r_g Σ_{c ∋ g} λ_t that grain g's
-/// contacts give it, in the grain's incidence order (the torque has the same sign on both members).
+/// The momentum Σ_{c ∋ g} ±(λ_n n + λ_t t) that grain g's contacts give it, and Σ_{c ∋ g} λ_t
+/// (of the same sign on both members: each is spun by −r λ_t), in the grain's incidence order.
 template <class Mem>
 KOKKOS_INLINE_FUNCTION void gather_frictional_impulses(const Contacts<Mem>& contacts, const ImpulseView<Mem>& normal,
-                                                       const ImpulseView<Mem>& tangential,
-                                                       const typename Grains<Mem>::Scalar& diameter_m, int g,
-                                                       double& px, double& py, double& torque) {
-  px = 0.0, py = 0.0;
-  double tangential_sum = 0.0;
+                                                       const ImpulseView<Mem>& tangential, int g, double& px,
+                                                       double& py, double& tangential_sum) {
+  px = 0.0, py = 0.0, tangential_sum = 0.0;
   for (int p = contacts.incident_offset(g); p < contacts.incident_offset(g + 1); ++p) {
     const int code = contacts.incident(p);
     const int c = incident_contact(code);
@@ -124,29 +114,45 @@ KOKKOS_INLINE_FUNCTION void gather_frictional_impulses(const Contacts<Mem>& cont
     py += ln * ny + lt * nx;
     tangential_sum += tangential(c);
   }
-  torque = -0.5 * double(diameter_m(g)) * tangential_sum;
 }
 
-/// v = v* + M⁻¹ (momentum) and ω = ω* + I⁻¹ (torque) from the impulses (gather_frictional_impulses).
+/// The change of a grain's rolling speed by Σ λ_t: r Δω = −r² Σ λ_t / I = −2 Σ λ_t / m.
+KOKKOS_INLINE_FUNCTION double rolling_speed_change_mps(double inv_mass_per_kg, double tangential_sum_Ns) {
+  return -2.0 * inv_mass_per_kg * tangential_sum_Ns;
+}
+
+/// v = v* + M⁻¹ (momentum) and s = s* + Δs from the impulses (gather_frictional_impulses).
 template <class ExecSpace>
 void apply_frictional_impulses(const Contacts<typename ExecSpace::memory_space>& contacts,
                                const typename Grains<typename ExecSpace::memory_space>::Scalar& inv_mass_per_kg,
                                const typename Grains<typename ExecSpace::memory_space>::Vector& free_velocity_mps,
                                const ImpulseView<typename ExecSpace::memory_space>& impulse_Ns,
                                const typename Grains<typename ExecSpace::memory_space>::Vector& velocity_mps,
-                               const ContactFriction<typename ExecSpace::memory_space>& friction) {
+                               const ImpulseView<typename ExecSpace::memory_space>& tangential_impulse_Ns,
+                               const typename Grains<typename ExecSpace::memory_space>::Scalar& free_rolling_mps,
+                               const typename Grains<typename ExecSpace::memory_space>::Scalar& rolling_mps) {
   const auto k = contacts;
-  const auto f = friction;
   Kokkos::parallel_for(
       "grt::apply_frictional_impulses", Kokkos::RangePolicy<ExecSpace>(0, free_velocity_mps.extent(0)),
       KOKKOS_LAMBDA(const int g) {
-        double px, py, torque;
-        gather_frictional_impulses(k, impulse_Ns, f.tangential_impulse_Ns, f.diameter_m, g, px, py, torque);
+        double px, py, tangential_sum;
+        gather_frictional_impulses(k, impulse_Ns, tangential_impulse_Ns, g, px, py, tangential_sum);
         const double inv_m = double(inv_mass_per_kg(g));
         velocity_mps(g, 0) = Real(double(free_velocity_mps(g, 0)) + inv_m * px);
         velocity_mps(g, 1) = Real(double(free_velocity_mps(g, 1)) + inv_m * py);
-        f.angular_velocity_radps(g) =
-            Real(double(f.free_angular_velocity_radps(g)) + inverse_inertia(inv_m, double(f.diameter_m(g))) * torque);
+        rolling_mps(g) = Real(double(free_rolling_mps(g)) + rolling_speed_change_mps(inv_m, tangential_sum));
+      });
+}
+
+/// s = r ω (to_rolling) or ω = s / r for every grain.
+template <class ExecSpace>
+void convert_spins(const typename Grains<typename ExecSpace::memory_space>::Scalar& diameter_m,
+                   const typename Grains<typename ExecSpace::memory_space>::Scalar& from,
+                   const typename Grains<typename ExecSpace::memory_space>::Scalar& to, bool to_rolling) {
+  Kokkos::parallel_for(
+      "grt::convert_spins", Kokkos::RangePolicy<ExecSpace>(0, diameter_m.extent(0)), KOKKOS_LAMBDA(const int g) {
+        const double r = 0.5 * double(diameter_m(g));
+        to(g) = Real(to_rolling ? r * double(from(g)) : double(from(g)) / r);
       });
 }
 
