@@ -66,19 +66,17 @@ struct ContactFriction {
 inline constexpr double tangential_weight_ratio = 3.0;
 
 /// The projection of (λ_n, λ_t) onto the cone in the metric diag(w_n, 3 w_n) of the solve: in
-/// the coordinates (λ_n, √3 λ_t) the Euclidean projection onto the cone of aperture √3 μ, which
-/// is released (0, 0) in the polar cone, 3μ|λ_t| ≤ −λ_n, and else on the cone's edge at
-/// λ_n' = (λ_n + 3μ|λ_t|) / (1 + 3μ²), λ_t' = ±μ λ_n'. No division (the cone carries
-/// 1/(1 + 3μ²)) and no branch: which case a contact is in changes from contact to contact, and
-/// mispredicted branches cost the paper flow's frictional solve a fifth of its time.
+/// the coordinates (λ_n, √3 λ_t) the Euclidean projection onto the cone of aperture √3 μ. A point
+/// outside it goes to the cone's edge at λ_n' = (λ_n + 3μ|λ_t|) / (1 + 3μ²), |λ_t'| = μ λ_n', or to
+/// the apex where that is negative (the polar cone). Inside, λ_n ≥ λ_n'(edge) and |λ_t| ≤ μ λ_n,
+/// outside, λ_n' > λ_n and |λ_t| > μ λ_n', so the three cases are one max and one clamp: no
+/// division (the cone carries 1/(1 + 3μ²)) and no branch, which the case of a contact would
+/// mispredict (with ?: the frictional pass of the paper flow took a third longer).
 KOKKOS_INLINE_FUNCTION void project_onto_cone(const FrictionCone& cone, double& normal, double& tangential) {
-  const double slip = abs_of(tangential);
-  const double pull = 3.0 * cone.mu * slip;
-  const double edge = max_of(0.0, (normal + pull) * cone.inv_norm);  // 0 in the polar cone
-  const bool inside = normal >= 0.0 && slip <= cone.mu * normal;     // μ = 0: λ_t = 0 and λ_n ≥ 0
-  const double edge_tangential = tangential < 0.0 ? -cone.mu * edge : cone.mu * edge;
-  normal = inside ? normal : edge;
-  tangential = inside ? tangential : edge_tangential;
+  const double edge = max_of(0.0, (normal + 3.0 * cone.mu * abs_of(tangential)) * cone.inv_norm);
+  normal = max_of(normal, edge);
+  const double bound = cone.mu * normal;
+  tangential = max_of(-bound, min_of(tangential, bound));
 }
 
 /// The cone of a contact whose second member is `second`: the wall's at a wall contact.
