@@ -22,6 +22,7 @@
 #include "backends.hpp"
 #include "kernels/contact_friction.hpp"
 #include "small_scenes.hpp"
+#include "solver/model/grain_placement.hpp"
 #include "solver/model/initial_packing.hpp"
 #include "solver/model/simulation.hpp"
 
@@ -224,6 +225,129 @@ TEST(FrictionPacking, RestsBelowItsAngleOfReposeAndFlowsAboveIt) {
   EXPECT_GT(flow.centre_of_mass_shift_d, 0.2);
   EXPECT_GT(frictionless.centre_of_mass_shift_d, 0.02);
   EXPECT_GT(frictionless.max_displacement_d, 0.5);
+}
+
+/// A silo: a column `width_d` mean diameters wide, `count` grains placed loose on a lattice
+/// hanging from the top wall (the floor, gravity +y), left to fall onto it and settle for
+/// `settle_s`, the overlaps of the landing held (see the test); then the loads on the floor and
+/// the side walls and the stress moment, averaged over `average_s`.
+struct Silo {
+  double mass_kg = 0.0, floor_load_N = 0.0, side_load_N = 0.0;
+  grt::StressMoment moment;  ///< Σ Λ ⊗ l / Δt, averaged (N·m)
+};
+
+Silo settled_silo(double width_d, long count, double mu, double mu_w, double settle_s, double average_s) {
+  const double width_m = width_d * diameter_m, spacing = 1.1;
+  const double max_d = 1.1 * diameter_m;  // the default polydispersity, 0.1
+  const double height_m = double(grt::lattice_rows_needed(count, width_m, max_d, spacing) + 2) * spacing * max_d;
+  const grt::Scene scene =
+      grt::default_scene({"cell.width_m=" + std::to_string(width_m), "cell.height_m=" + std::to_string(height_m),
+                          "grains.count=" + std::to_string(count), "gas.enabled=false", "time.end_s=1",
+                          "contacts.friction=" + std::to_string(mu), "contacts.wall_friction=" + std::to_string(mu_w),
+                          "contacts.overlap_slop_d=0.05"});
+  grt::PlacementRequest request{width_m, height_m, count, diameter_m, scene.grains.polydispersity, spacing};
+  std::mt19937_64 rng(scene.grains.seed);
+  grt::Simulation<Space> sim(scene, {false, 0.0, gravity_mps2}, grt::place_grains_on_lattice(request, rng));
+  while (sim.time_s() < settle_s) sim.advance();
+  Silo silo;
+  const double from_s = sim.time_s();
+  while (sim.time_s() < from_s + average_s) {
+    sim.advance();
+    const auto& contacts = sim.contacts();
+    silo.floor_load_N += contacts.wall_impulse_Ns(grt::Wall::top);
+    silo.side_load_N += contacts.wall_impulse_Ns(grt::Wall::left) + contacts.wall_impulse_Ns(grt::Wall::right);
+    silo.moment.join(contacts.stress_moment(sim.grains()));
+  }
+  const double span_s = sim.time_s() - from_s;
+  silo.floor_load_N /= span_s, silo.side_load_N /= span_s;
+  silo.moment.xx /= span_s, silo.moment.yy /= span_s;
+  for (const grt::Real d : sim.snapshot().diameter_m)
+    silo.mass_kg += scene.grains.density_kg_m3 * grt::sphere_volume_m3(d);
+  return silo;
+}
+
+TEST(FrictionSilo, TheFloorLoadSaturatesWithTheFillHeight) {
+  // A column 12 d̄ wide filled to 62 and 125 d̄ (800 and 1 600 grains), μ = 0.5 between grains:
+  // with μ_w = 0.5 the walls carry the weight the column adds (Janssen), without wall friction
+  // the floor carries all of it. The overlaps of the landing are held (overlap_slop_d = 0.05)
+  // instead of pushed apart: against frictional walls that push wedges the column and loads the
+  // floor with up to 4 times its weight. Measured: the floor carries 1.00 of the weight without
+  // wall friction; with it 0.46 and 0.28 (the doubled column adds 0.22 of its weight to the floor
+  // load), the walls mobilising 0.47–0.50 of μ_w, the stress ratio K = 0.94–1.05 (Σ Λ_x l_x /
+  // Σ Λ_y l_y). The bounds: a fifth of the column's weight below the frictionless load, a
+  // saturation twice as weak as measured, and Coulomb's bound on the walls' friction.
+  const Silo frictionless = settled_silo(12.0, 800, 0.5, 0.0, 0.3, 0.05);
+  const Silo half = settled_silo(12.0, 800, 0.5, 0.5, 0.3, 0.05), full = settled_silo(12.0, 1600, 0.5, 0.5, 0.3, 0.05);
+  const auto weight_N = [](const Silo& s) { return s.mass_kg * gravity_mps2; };
+  record_value("frictionless_walls_load_over_weight", frictionless.floor_load_N / weight_N(frictionless));
+  record_value("half_load_over_weight", half.floor_load_N / weight_N(half));
+  record_value("full_load_over_weight", full.floor_load_N / weight_N(full));
+  record_value("mobilised_friction_over_mu_w", (weight_N(full) - full.floor_load_N) / (0.5 * full.side_load_N));
+  record_value("stress_ratio", full.moment.xx / full.moment.yy);
+  EXPECT_NEAR(frictionless.floor_load_N / weight_N(frictionless), 1.0, 0.05);
+  EXPECT_LT(half.floor_load_N / weight_N(half), 0.8);
+  EXPECT_LT((full.floor_load_N - half.floor_load_N) / (weight_N(full) - weight_N(half)), 0.5);
+  for (const Silo* s : {&half, &full})  // the walls' friction is at most μ_w times their normal load
+    EXPECT_LE(weight_N(*s) - s->floor_load_N, 0.5 * s->side_load_N * (1.0 + 1e-3));
+}
+
+}  // namespace
+
+namespace {
+
+/// A pile poured on the floor (the bottom wall, gravity −y): `count` grains on a loose lattice
+/// (spacing 1.5) in a stream `stream_d` wide, hanging from the top of a cell `cell_d` wide and
+/// `height_d` high at its middle, fall one row after another onto the floor, with μ = μ_w, and
+/// are left to rest until `settle_s`. Returns the slope of the heap's two flanks, each by least
+/// squares over the surface heights (the highest grain top in each column of bins a diameter
+/// wide) between a fifth and four fifths of the heap's height, averaged (degrees).
+double poured_pile_slope_deg(double mu, long count, double stream_d, double cell_d, double height_d, double settle_s) {
+  const double width_m = cell_d * diameter_m, height_m = height_d * diameter_m;
+  const grt::Scene scene =
+      grt::default_scene({"cell.width_m=" + std::to_string(width_m), "cell.height_m=" + std::to_string(height_m),
+                          "grains.count=" + std::to_string(count), "gas.enabled=false", "time.end_s=1",
+                          "contacts.friction=" + std::to_string(mu), "contacts.wall_friction=" + std::to_string(mu)});
+  grt::PlacementRequest request{stream_d * diameter_m, height_m, count, diameter_m, scene.grains.polydispersity, 1.5};
+  std::mt19937_64 rng(scene.grains.seed);
+  grt::PlacedGrains stream = grt::place_grains_on_lattice(request, rng);
+  for (double& x : stream.x_m) x += 0.5 * (width_m - stream_d * diameter_m);
+  grt::Simulation<Space> sim(scene, {false, 0.0, -gravity_mps2}, stream);
+  while (sim.time_s() < settle_s) sim.advance();
+  const grt::SimulationSnapshot s = sim.snapshot();
+  const int bins = int(cell_d);
+  std::vector<double> surface(bins, 0.0);
+  for (std::size_t i = 0; i < s.diameter_m.size(); ++i) {
+    const int b = std::min(bins - 1, int(s.position_m[2 * i] / diameter_m));
+    surface[b] = std::max(surface[b], double(s.position_m[2 * i + 1]) + 0.5 * s.diameter_m[i]);
+  }
+  const double top = *std::max_element(surface.begin(), surface.end());
+  double slope_sum = 0.0;
+  for (const int side : {0, 1}) {  // the heap against the left wall, then the right one
+    std::vector<double> x, h;
+    for (int k = 0; k < bins / 2; ++k) {
+      const int b = side == 0 ? k : bins - 1 - k;
+      if (surface[b] > 0.2 * top && surface[b] < 0.8 * top)
+        x.push_back((b + 0.5) * diameter_m), h.push_back(surface[b]);
+    }
+    if (x.size() >= 2) slope_sum += std::abs(std::atan(least_squares_slope(x, h))) * 180.0 / pi;
+  }
+  return 0.5 * slope_sum;
+}
+
+TEST(FrictionPile, TheSlopeOfAPouredPileRisesWithFriction) {
+  // 800 grains poured from 300 d̄ onto the middle of a floor 120 d̄ wide. Disks roll without
+  // resistance, so the grains that land roll away and pile up against the walls; the slope of
+  // those heaps is the angle the grains rolling onto them stop at. Measured 1.4°, 0.6°, 8.4° and
+  // 14.3° at μ = μ_w = 0, 0.1, 0.3 and 0.5; frictionless and at 0.1 the grains spread into a layer.
+  const double frictionless = poured_pile_slope_deg(0.0, 800, 12.0, 120.0, 320.0, 0.4);
+  const double mu03 = poured_pile_slope_deg(0.3, 800, 12.0, 120.0, 320.0, 0.4);
+  const double mu05 = poured_pile_slope_deg(0.5, 800, 12.0, 120.0, 320.0, 0.4);
+  record_value("slope_deg_mu0", frictionless);
+  record_value("slope_deg_mu03", mu03);
+  record_value("slope_deg_mu05", mu05);
+  EXPECT_LT(frictionless, 3.0);
+  EXPECT_GT(mu03, frictionless + 3.0);
+  EXPECT_GT(mu05, mu03 + 2.0);
 }
 
 }  // namespace
