@@ -167,6 +167,14 @@ TEST(SceneRun, BadInputIsAResultNamingTheProblemAndWritesNothing) {
   EXPECT_EQ(result.status, RunStatus::bad_input);
   EXPECT_NE(result.error.find("output_path"), std::string::npos) << result.error;
 
+  // a contact problem file holds the frictionless problem: refused before the packing
+  grt::RunOptions frictional_problems = small_run(dir.file("run.h5"));
+  frictional_problems.overrides = {"contacts.friction=0.3"};
+  frictional_problems.contact_problem_steps = {3};
+  result = grt::run_scene(frictional_problems, recorder);
+  EXPECT_EQ(result.status, RunStatus::bad_input);
+  EXPECT_NE(result.error.find("frictionless runs only"), std::string::npos) << result.error;
+
   EXPECT_TRUE(recorder.stages.empty());
   EXPECT_TRUE(fs::is_empty(fs::path(dir.file("run.h5")).parent_path()));
 }

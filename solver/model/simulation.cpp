@@ -189,6 +189,13 @@ SimulationError::SimulationError(long step, double time_s, std::string quantity,
       time_s_(time_s),
       quantity_(std::move(quantity)) {}
 
+void require_frictionless_for_contact_problems(const Scene& scene) {
+  if (scene.contacts.friction > 0.0 || scene.contacts.wall_friction > 0.0)
+    throw std::invalid_argument(
+        "contact problems are written of frictionless runs only (the file holds no tangential part); set "
+        "contacts.friction and contacts.wall_friction to 0");
+}
+
 NodeGrid scene_node_grid(const Scene& scene) {
   return NodeGrid::for_cell(scene.cell.width_m, scene.cell.height_m, grid_spacing_m(scene));
 }
@@ -368,10 +375,7 @@ std::vector<Real> Simulation<ExecSpace>::angular_velocity_rows_radps() const {
 
 template <class ExecSpace>
 void Simulation<ExecSpace>::capture_contact_problems(std::vector<long> steps) {
-  if (!steps.empty() && contacts_.frictional())
-    throw std::invalid_argument(
-        "contact problems are written of frictionless runs only (the file holds no tangential part); set "
-        "contacts.friction and contacts.wall_friction to 0");
+  if (!steps.empty()) require_frictionless_for_contact_problems(scene_);
   capture_steps_ = std::move(steps);
 }
 

@@ -79,6 +79,10 @@ struct SimulationSnapshot {
   std::vector<Real> solid_fraction;     ///< the last step's ρ, ny×nx; empty with the gas off
 };
 
+/// A step's contact problem is written of frictionless scenes only (the file holds no tangential
+/// part): throws std::invalid_argument for a scene with friction.
+void require_frictionless_for_contact_problems(const Scene& scene);
+
 /// The node grid of a scene's gas (also used for output when the gas is off).
 NodeGrid scene_node_grid(const Scene& scene);
 

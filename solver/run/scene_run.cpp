@@ -296,6 +296,7 @@ RunResult run_scene(const RunOptions& options, RunObserver& observer) {
     const std::string packing_path = !settles                             ? std::string()
                                      : !options.save_packing_path.empty() ? options.save_packing_path
                                                                           : files.default_packing_path;
+    if (!options.contact_problem_steps.empty()) require_frictionless_for_contact_problems(scene);
     check_paths(options, scene, files, packing_path);
     observer.scene_resolved(scene);
 
