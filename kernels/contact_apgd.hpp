@@ -267,18 +267,23 @@ void apgd_target_rates(const Contacts<Mem>& contacts, const ContactFriction<Mem>
   reserve_entries(workspace.target_rate_mps, contacts.count, "apgd_target_rate");
   const double inv_dt = 1.0 / settings.dt_s;
   const TargetGap target_gap(settings);
-  const auto k = contacts;
-  const auto f = friction;
+  const auto gap = contacts.gap_m;
   const auto rate = workspace.target_rate_mps;
   Kokkos::parallel_for(
       "grt::project_contacts::apgd_target_rates", Kokkos::RangePolicy<ExecSpace>(0, contacts.count),
-      KOKKOS_LAMBDA(const int c) {
-        double r = target_gap(k.gap_m(c)) * inv_dt;
-        if constexpr (frictional)
-          if (f.coulomb)
-            r += friction_cone(f, k.second(c)).mu * abs_of(tangential_velocity_mps(k, velocity, rolling, c));
-        rate(c) = r;
-      });
+      KOKKOS_LAMBDA(const int c) { rate(c) = target_gap(gap(c)) * inv_dt; });
+  // The frictional parts in passes of their own: nvcc refuses a lambda whose first use of a
+  // captured variable is inside an if constexpr.
+  if constexpr (frictional) {
+    if (!friction.coulomb) return;
+    const auto k = contacts;
+    const auto f = friction;
+    Kokkos::parallel_for(
+        "grt::project_contacts::apgd_coulomb_rates", Kokkos::RangePolicy<ExecSpace>(0, contacts.count),
+        KOKKOS_LAMBDA(const int c) {
+          rate(c) += friction_cone(f, k.second(c)).mu * abs_of(tangential_velocity_mps(k, velocity, rolling, c));
+        });
+  }
 }
 
 /// The warm start λ scaled by the exact minimiser of f along it, α = −bᵀλ / λᵀAλ clipped to
@@ -291,46 +296,60 @@ double scale_warm_start(const Contacts<Mem>& contacts, const ContactFriction<Mem
                         const ImpulseView<Mem>& impulse, const typename Grains<Mem>::Vector& velocity,
                         ApgdWorkspace<Mem>& workspace) {
   const auto k = contacts;
-  const auto f = friction;
   const auto rate = workspace.target_rate_mps;
-  const auto free_rolling = workspace.free_rolling, rolling = workspace.rolling;
-  const double push = deterministic_fold<ExecSpace>(
+  double push = deterministic_fold<ExecSpace>(
       "grt::project_contacts::apgd_warm_start_push", std::size_t(contacts.count),
       KOKKOS_LAMBDA(const std::size_t c, double& acc) {
         acc += impulse(c) * (rate(c) + normal_velocity_mps(k, free_velocity, int(c)));
-        if constexpr (frictional)
-          acc += f.tangential_impulse_Ns(c) * tangential_velocity_mps(k, free_velocity, free_rolling, int(c));
       },
       workspace.grain_blocks);
-  const double curvature = deterministic_fold<ExecSpace>(
+  double curvature = deterministic_fold<ExecSpace>(
       "grt::project_contacts::apgd_warm_start_curvature", free_velocity.extent(0),
       KOKKOS_LAMBDA(const std::size_t g, double& acc) {
         const double dx = double(velocity(g, 0)) - double(free_velocity(g, 0));
         const double dy = double(velocity(g, 1)) - double(free_velocity(g, 1));
         acc += (dx * dx + dy * dy) / double(inv_mass(g));
-        if constexpr (frictional) {
-          const double ds = double(rolling(g)) - double(free_rolling(g));
-          acc += 0.5 * ds * ds / double(inv_mass(g));
-        }
       },
       workspace.grain_blocks);
+  const auto tangential = friction.tangential_impulse_Ns;
+  const auto free_rolling = workspace.free_rolling, rolling = workspace.rolling;
+  if constexpr (frictional) {  // in passes of their own, as in apgd_target_rates
+    push += deterministic_fold<ExecSpace>(
+        "grt::project_contacts::apgd_warm_start_tangential_push", std::size_t(contacts.count),
+        KOKKOS_LAMBDA(const std::size_t c, double& acc) {
+          acc += tangential(c) * tangential_velocity_mps(k, free_velocity, free_rolling, int(c));
+        },
+        workspace.grain_blocks);
+    curvature += deterministic_fold<ExecSpace>(
+        "grt::project_contacts::apgd_warm_start_spin_curvature", free_velocity.extent(0),
+        KOKKOS_LAMBDA(const std::size_t g, double& acc) {
+          const double ds = double(rolling(g)) - double(free_rolling(g));
+          acc += 0.5 * ds * ds / double(inv_mass(g));
+        },
+        workspace.grain_blocks);
+  }
   if (!(curvature > 0.0) || push <= -curvature) return 1.0;  // no impulses, or the minimiser is at α ≥ 1
   const double alpha = push >= 0.0 ? 0.0 : -push / curvature;
   Kokkos::parallel_for(
       "grt::project_contacts::apgd_warm_start_scale", Kokkos::RangePolicy<ExecSpace>(0, contacts.count),
-      KOKKOS_LAMBDA(const int c) {
-        impulse(c) *= alpha;
-        if constexpr (frictional) f.tangential_impulse_Ns(c) *= alpha;
-      });
+      KOKKOS_LAMBDA(const int c) { impulse(c) *= alpha; });
   Kokkos::parallel_for(
       "grt::project_contacts::apgd_warm_start_velocity", Kokkos::RangePolicy<ExecSpace>(0, free_velocity.extent(0)),
       KOKKOS_LAMBDA(const int g) {
         for (int d = 0; d < 2; ++d)
           velocity(g, d) =
               Real(double(free_velocity(g, d)) + alpha * (double(velocity(g, d)) - double(free_velocity(g, d))));
-        if constexpr (frictional)
-          rolling(g) = Real(double(free_rolling(g)) + alpha * (double(rolling(g)) - double(free_rolling(g))));
       });
+  if constexpr (frictional) {
+    Kokkos::parallel_for(
+        "grt::project_contacts::apgd_warm_start_scale_tangential", Kokkos::RangePolicy<ExecSpace>(0, contacts.count),
+        KOKKOS_LAMBDA(const int c) { tangential(c) *= alpha; });
+    Kokkos::parallel_for(
+        "grt::project_contacts::apgd_warm_start_rolling", Kokkos::RangePolicy<ExecSpace>(0, free_velocity.extent(0)),
+        KOKKOS_LAMBDA(const int g) {
+          rolling(g) = Real(double(free_rolling(g)) + alpha * (double(rolling(g)) - double(free_rolling(g))));
+        });
+  }
   return alpha;
 }
 
