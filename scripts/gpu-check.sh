@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # One command for a machine with an NVIDIA GPU: builds a CUDA Kokkos from a Kokkos source tree
 # (scripts/setup.sh --cuda) and grt-kokkos (the cuda preset, all cores), then runs the whole test
-# suite on CUDA, a determinism check (the same short run twice, bit for bit; and against an
-# OpenMP build, within tolerances, if build/release has one), the built-in and the paper scene
-# (seconds per step per phase), grt-bench-simulation and the kernel benchmarks (GB/s against the
-# triad measured on the same device), and writes one report: report.txt and report.json.
+# suite on CUDA, a determinism check (the same short run twice, bit for bit, and twice with
+# friction; and against an OpenMP build, within tolerances, if build/release has one), the
+# built-in and the paper scene (seconds per step per phase), grt-bench-simulation and the kernel
+# benchmarks (GB/s against the triad measured on the same device), and writes one report:
+# report.txt and report.json.
 # Nothing is downloaded (setup.sh installs only missing Debian packages; have them installed).
 # About 10 minutes on 16 cores and one H100. A step that fails is recorded and the report still
 # written; without a usable GPU the check stops after the build, at the first step that needs it.
@@ -94,6 +95,10 @@ if [[ -x $ROOT/build/release/bin/grt-kokkos ]]; then
 else
   record determinism_run_openmp skipped 0 "no OpenMP build in build/release"
 fi
+# The same with friction (contacts.friction = contacts.wall_friction = 0.3), twice from the packing.
+friction=(--set contacts.friction=0.3 --set contacts.wall_friction=0.3 --packing "$det/packing.ckpt")
+step determinism_friction_a "$BIN/grt-kokkos" run "${short[@]}" "${friction[@]}" -o "$det/cuda-friction-a.h5"
+step determinism_friction_b "$BIN/grt-kokkos" run "${short[@]}" "${friction[@]}" -o "$det/cuda-friction-b.h5"
 
 # The built-in scene (0.05 s) and the paper's cell (packing of ~1e5 grains, then 0.005 s; stopped
 # after GRT_GPU_CHECK_PAPER_S): seconds per step per phase from the output's /stats.

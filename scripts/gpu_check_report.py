@@ -156,9 +156,10 @@ def text_report(r):
                               + (f" (failed: {', '.join(t['failed_names'])})" if t["failed_names"] else "")
                               if t else "not run"))
     d = r["determinism"]
-    lines.append("determinism, two CUDA runs: " + (
-        ("bit-identical" if d["cuda_twice"]["identical"] else "DIFFER in " + ", ".join(d["cuda_twice"]["differing"]))
-        + f" ({d['cuda_twice']['datasets']} datasets)" if d["cuda_twice"] else "not run"))
+    for key, title in (("cuda_twice", "two CUDA runs"), ("cuda_twice_friction", "two CUDA runs with friction")):
+        lines.append(f"determinism, {title}: " + (
+            ("bit-identical" if d[key]["identical"] else "DIFFER in " + ", ".join(d[key]["differing"]))
+            + f" ({d[key]['datasets']} datasets)" if d.get(key) else "not run"))
     o = d["cuda_vs_openmp"]
     if o:
         lines.append(f"CUDA vs OpenMP (same packing, 0.01 s; tolerance {o['tolerance']:g} relative):")
@@ -200,6 +201,7 @@ def main():
         "build_warnings": int(warnings_file.read_text()) if warnings_file.exists() else None,
         "tests": tests(out),
         "determinism": {"cuda_twice": bitwise(det / "cuda-a.h5", det / "cuda-b.h5"),
+                        "cuda_twice_friction": bitwise(det / "cuda-friction-a.h5", det / "cuda-friction-b.h5"),
                         "cuda_vs_openmp": against_openmp(det / "cuda-packed.h5", det / "openmp.h5")},
         "scenes": {"builtin": phase_times(out / "builtin_scene.log"), "paper": phase_times(out / "paper_scene.log")},
         "benchmarks": benchmarks(out),
