@@ -4,16 +4,18 @@ grains' centre of mass for several friction coefficients, each the mean over its
 seed-to-seed spread as a band, and the onset of the fingers per coefficient. One PNG, and a
 table on standard output.
 
-    scripts/friction_study.py DIR [DIR ...] [-o friction.png]
+    scripts/friction_study.py DIR/summary.h5 [DIR/summary.h5 ...] [-o friction.png]
 
 Each DIR is the output directory of one `grt-kokkos ensemble` of one scene and several seeds at
-one friction (e.g. `--set contacts.friction=0.3 --set contacts.wall_friction=0.3`); its label is
-the friction its members' resolved scene says (the `scene` attribute of each output). Read from
-each member's output that ran to its end (its record says status = ok; docs/output-format.md): /analysis/{time_s, mean_k_per_m, sigma_k_per_m,
-interface_height_m}, /particles/{position, diameter} and /time of the frames. The band
-is the smallest to the largest seed's value; the onset is the first analysed time at which the
-interface's RMS over the interior columns reaches one node spacing (docs/analysis.md, "Onset"),
-as the ensemble summary takes it.
+one friction (e.g. `--set contacts.friction=0.3 --set contacts.wall_friction=0.3`), named by its
+summary or by itself: the members are read, not the summary, so a directory whose ensemble has
+not finished counts with the members that have. Its label is the friction its members' resolved
+scene says (the `scene` attribute of each output). Read from each member that ran to its end (its
+record says status = ok), its resumed parts joined (docs/output-format.md): /analysis/{time_s,
+mean_k_per_m, sigma_k_per_m, interface_height_m}, /particles/{position, diameter} and /time of
+the frames. The band is the smallest to the largest seed's value; the onset is the first analysed
+time at which the interface's RMS over the interior columns reaches one node spacing
+(docs/analysis.md, "Onset"), as the ensemble summary takes it.
 """
 
 import argparse
@@ -92,7 +94,8 @@ def finished_outputs(directory):
 class Ensemble:
     """The members of one directory, on the times of the shortest."""
 
-    def __init__(self, directory):
+    def __init__(self, path):
+        directory = os.path.dirname(path) if path.endswith(".h5") else path
         self.members = [Member(p) for p in finished_outputs(directory)]
         if not self.members:
             raise SystemExit(f"{directory}: no member ran to its end")
