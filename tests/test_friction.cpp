@@ -271,11 +271,11 @@ TEST(FrictionSilo, TheFloorLoadSaturatesWithTheFillHeight) {
   // with μ_w = 0.5 the walls carry the weight the column adds (Janssen), without wall friction
   // the floor carries all of it. The overlaps of the landing are held (overlap_slop_d = 0.05)
   // instead of pushed apart: against frictional walls that push wedges the column and loads the
-  // floor with up to 4 times its weight. Measured: the floor carries 1.00 of the weight without
-  // wall friction; with it 0.46 and 0.28 (the doubled column adds 0.22 of its weight to the floor
-  // load), the walls mobilising 0.47–0.50 of μ_w, the stress ratio K = 0.94–1.05 (Σ Λ_x l_x /
+  // floor with up to 4 times its weight. Measured (e2fd84c): the floor carries 0.98 of the weight
+  // without wall friction; with it 0.45 and 0.26 (the doubled column adds 0.07 of its weight to
+  // the floor load), the walls mobilising 0.55 of μ_w, the stress ratio K = 0.99 (Σ Λ_x l_x /
   // Σ Λ_y l_y). The bounds: a fifth of the column's weight below the frictionless load, a
-  // saturation twice as weak as measured, and Coulomb's bound on the walls' friction.
+  // saturation that adds at most half of the added weight, and Coulomb's bound on the walls.
   const Silo frictionless = settled_silo(12.0, 800, 0.5, 0.0, 0.3, 0.05);
   const Silo half = settled_silo(12.0, 800, 0.5, 0.5, 0.3, 0.05), full = settled_silo(12.0, 1600, 0.5, 0.5, 0.3, 0.05);
   const auto weight_N = [](const Silo& s) { return s.mass_kg * gravity_mps2; };
@@ -337,8 +337,9 @@ double poured_pile_slope_deg(double mu, long count, double stream_d, double cell
 TEST(FrictionPile, TheSlopeOfAPouredPileRisesWithFriction) {
   // 800 grains poured from 300 d̄ onto the middle of a floor 120 d̄ wide. Disks roll without
   // resistance, so the grains that land roll away and pile up against the walls; the slope of
-  // those heaps is the angle the grains rolling onto them stop at. Measured 1.4°, 0.6°, 8.4° and
-  // 14.3° at μ = μ_w = 0, 0.1, 0.3 and 0.5; frictionless and at 0.1 the grains spread into a layer.
+  // those heaps is the angle the grains rolling onto them stop at. Measured 1.4°, 9.6° and 14.8° at
+  // μ = μ_w = 0, 0.3 and 0.5 (e2fd84c; 0.6° at 0.1): frictionless and at 0.1 the grains spread into
+  // a layer.
   const double frictionless = poured_pile_slope_deg(0.0, 800, 12.0, 120.0, 320.0, 0.4);
   const double mu03 = poured_pile_slope_deg(0.3, 800, 12.0, 120.0, 320.0, 0.4);
   const double mu05 = poured_pile_slope_deg(0.5, 800, 12.0, 120.0, 320.0, 0.4);
