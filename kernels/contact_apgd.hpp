@@ -364,10 +364,6 @@ void copy_rows(const View& to, const View& from, int n) {
     Kokkos::deep_copy(Kokkos::subview(to, rows, Kokkos::ALL), Kokkos::subview(from, rows, Kokkos::ALL));
 }
 
-}  // namespace detail
-
-namespace detail {
-
 /// The iterates of a solve over the workspace, γ_{−1} = γ_0 (no momentum yet), with the
 /// tangential impulses and spins if `frictional`.
 template <bool frictional, class Mem>
@@ -417,11 +413,10 @@ ProjectionReport apgd_solve(const Contacts<typename ExecSpace::memory_space>& co
   if constexpr (frictional) {
     reserve_entries(workspace.free_rolling, grain_count, "apgd_free_rolling");
     reserve_entries(workspace.rolling, grain_count, "apgd_rolling");
-    convert_spins<ExecSpace>(friction.diameter_m, friction.angular_velocity_radps, workspace.rolling, true);  // sⁿ
-    convert_spins<ExecSpace>(friction.diameter_m, friction.free_angular_velocity_radps, workspace.free_rolling, true);
+    convert_spins<ExecSpace>(friction.diameter_m, friction.angular_velocity_radps, workspace.free_rolling, true);
   }
-  apgd_target_rates<ExecSpace, frictional>(contacts, friction, velocity_mps, workspace.rolling, settings,
-                                           workspace);  // from vⁿ, sⁿ
+  apgd_target_rates<ExecSpace, frictional>(contacts, friction, velocity_mps, workspace.free_rolling, settings,
+                                           workspace);  // from vⁿ and sⁿ = s*
   if constexpr (frictional)
     apply_frictional_impulses<ExecSpace>(contacts, inv_mass_per_kg, free_velocity_mps, impulse_Ns, velocity_mps,
                                          friction.tangential_impulse_Ns, workspace.free_rolling, workspace.rolling);

@@ -52,8 +52,8 @@ struct ContactFriction {
   FrictionCone grain_cone;  ///< μ between grains
   FrictionCone wall_cone;   ///< μ_w between a grain and a wall
   typename Grains<MemorySpace>::Scalar diameter_m;
-  typename Grains<MemorySpace>::Scalar free_angular_velocity_radps;  ///< ω* (no torque but the contacts')
-  typename Grains<MemorySpace>::Scalar angular_velocity_radps;       ///< in: ωⁿ, out: ω(λ)
+  /// in: ωⁿ, which is also the free spin ω* (no torque acts but the contacts'); out: ω(λ)
+  typename Grains<MemorySpace>::Scalar angular_velocity_radps;
   ImpulseView<MemorySpace> tangential_impulse_Ns;
   /// The law (see the top of this header): Coulomb's, by one fixed-point iteration per step on
   /// the relaxation, or the relaxation itself.

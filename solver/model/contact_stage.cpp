@@ -75,9 +75,8 @@ void ContactStage<ExecSpace>::detect(const Grains<Mem>& grains) {
 
 template <class ExecSpace>
 ProjectionReport ContactStage<ExecSpace>::project(const Grains<Mem>& grains,
-                                                  const typename Grains<Mem>::Vector& free_velocity_mps,
-                                                  const typename Grains<Mem>::Scalar& free_angular_velocity_radps,
-                                                  double dt_s, std::int64_t step, ContactProblem* problem) {
+                                                  const typename Grains<Mem>::Vector& free_velocity_mps, double dt_s,
+                                                  std::int64_t step, ContactProblem* problem) {
   ProjectionSettings projection = settings_.projection;
   projection.dt_s = dt_s;
   projection.colour_order_seed = step;
@@ -86,8 +85,11 @@ ProjectionReport ContactStage<ExecSpace>::project(const Grains<Mem>& grains,
                                              {impulse_, workspace_.sweeps.start_colour}, projection);
   ContactFriction<Mem> friction;
   if (settings_.frictional())
-    friction = {FrictionCone(settings_.friction), FrictionCone(settings_.wall_friction), grains.diameter_m,
-                free_angular_velocity_radps,      grains.angular_velocity_radps,         tangential_impulse_,
+    friction = {FrictionCone(settings_.friction),
+                FrictionCone(settings_.wall_friction),
+                grains.diameter_m,
+                grains.angular_velocity_radps,
+                tangential_impulse_,
                 settings_.coulomb_friction};
   const ProjectionReport report =
       solve_contacts<ExecSpace>(current_, grains.inv_mass_per_kg, free_velocity_mps, impulse_, grains.velocity_mps,

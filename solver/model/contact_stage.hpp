@@ -55,14 +55,13 @@ class ContactStage {
   void detect(const Grains<Mem>& grains);
 
   /// Solves the contact impulses for free velocities `free_velocity_mps` over `dt_s`, writing
-  /// the corrected velocities into grains.velocity_mps (with friction, from the free angular
-  /// velocities `free_angular_velocity_radps`, the spins into grains.angular_velocity_radps;
-  /// without, that View is not read); `step` (the simulation's step number)
+  /// the corrected velocities into grains.velocity_mps (with friction the spins too, in
+  /// grains.angular_velocity_radps: no torque but the contacts' acts, so the free spins are the
+  /// step's); `step` (the simulation's step number)
   /// seeds the order of the colours in the sweeps (ProjectionSettings::colour_order_seed).
   /// With `problem`, the solve's problem and solution are copied there (solver/model/contact_problem.hpp).
   ProjectionReport project(const Grains<Mem>& grains, const typename Grains<Mem>::Vector& free_velocity_mps,
-                           const typename Grains<Mem>::Scalar& free_angular_velocity_radps, double dt_s,
-                           std::int64_t step, ContactProblem* problem = nullptr);
+                           double dt_s, std::int64_t step, ContactProblem* problem = nullptr);
   bool frictional() const { return settings_.frictional(); }
 
   /// Largest overlap −gap over the contacts found by the last detect() (m; 0 if none).

@@ -266,7 +266,6 @@ void Simulation<ExecSpace>::allocate_grains(std::size_t n) {
   grain_number_ = Kokkos::View<int*, Mem>("grain_number", n);
   free_velocity_ = typename Grains<Mem>::Vector("free_velocity", n);
   if (physics_.gas_enabled) gas_acceleration_ = typename Grains<Mem>::Vector("gas_acceleration", n);
-  if (contacts_.frictional()) free_angular_velocity_ = typename Grains<Mem>::Scalar("free_angular_velocity", n);
 }
 
 template <class ExecSpace>
@@ -296,15 +295,12 @@ StepReport Simulation<ExecSpace>::advance() {
   timer_.time("integration", [&] {
     free_velocity<ExecSpace>(grains_.velocity_mps, gas_acceleration_, physics_.gravity_x_mps2, physics_.gravity_y_mps2,
                              dt, free_velocity_);
-    // no torque but the contacts': ω* = ω
-    if (contacts_.frictional()) Kokkos::deep_copy(free_angular_velocity_, grains_.angular_velocity_radps);
   });
   contact_problem_.reset();
   const bool capture = std::find(capture_steps_.begin(), capture_steps_.end(), report.step) != capture_steps_.end();
   ContactProblem* problem = capture ? &contact_problem_.emplace() : nullptr;
-  timer_.time("contact sweeps", [&] {
-    report.contacts = contacts_.project(grains_, free_velocity_, free_angular_velocity_, dt, report.step, problem);
-  });
+  timer_.time("contact sweeps",
+              [&] { report.contacts = contacts_.project(grains_, free_velocity_, dt, report.step, problem); });
   if (problem) describe_contact_problem(*problem, report.step);
   timer_.time("integration", [&] { advance_positions<ExecSpace>(grains_.position_m, grains_.velocity_mps, dt); });
   if (dt_control_.uses_closing_speed())

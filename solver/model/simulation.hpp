@@ -160,7 +160,6 @@ class Simulation {
   Grains<Mem> grains_;
   Kokkos::View<int*, Mem> grain_number_;  ///< of the grain in each slot
   typename Grains<Mem>::Vector free_velocity_, gas_acceleration_;
-  typename Grains<Mem>::Scalar free_angular_velocity_;  ///< ω*, with friction only
   ContactStage<ExecSpace> contacts_;
   VelocityBoxes<Mem> velocity_boxes_;  ///< of the closing speed's cells (time.step_limit)
   std::unique_ptr<GasStage<ExecSpace>> gas_;
