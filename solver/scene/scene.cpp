@@ -168,8 +168,8 @@ void check_time(const Scene& scene, const Origins& origins) {
                "] s; allowed: dt_min_s <= dt_s <= dt_max_s");
 }
 
-/// Only APGD solves the frictional problem (the cone relaxation); the projected sweeps solve the
-/// normal impulses alone.
+/// Only APGD solves the frictional problem (kernels/contact_friction.hpp); the projected sweeps
+/// solve the normal impulses alone.
 void check_friction(const Scene& scene, const Origins& origins) {
   const auto& contacts = scene.contacts;
   if (contacts.scheme == ContactScheme::apgd) return;
